@@ -1,0 +1,64 @@
+/* ----------------------------------------------------------------------
+   iceshear: fix contact/energy — energy totals and dissipation histograms
+   of the evp / rate_dependent contact sub-models.
+
+   fix ID group contact/energy keyword value ...
+     every N                 write the histogram file every N steps (default 0: end of run only)
+     file PATH               histogram file (CSV; default contact_energy_histogram.csv)
+     vbins VMIN VMAX NV      log10 bins of slip rate [m/s] (default 1e-9 1 90)
+     fbins FMIN FMAX NF      log10 bins of |Ft| [N] (default 1e-3 1e4 70)
+
+   Global vector (see doc/fix_contact_energy.md): 1 friction_pp, 2 friction_pw,
+   3 paper_pp, 4 paper_pw, 5 viscous, 6 plastic, 7 elastic_n, 8 elastic_t,
+   9 wall_work, 10 contacts_pp, 11 contacts_pw, 12 sliding, 13 plastic_now,
+   14 slip_events, 15 plastic_events, 16 contact_steps.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+
+FixStyle(contact/energy,FixContactEnergy)
+
+#else
+
+#ifndef LMP_FIX_CONTACT_ENERGY_H
+#define LMP_FIX_CONTACT_ENERGY_H
+
+#include "fix.h"
+#include <string>
+#include <vector>
+
+namespace Iceshear { struct ContactTally; }
+
+namespace LAMMPS_NS {
+
+class FixContactEnergy : public Fix {
+ public:
+  FixContactEnergy(class LAMMPS *, int, char **);
+  ~FixContactEnergy();
+  int setmask();
+  void init();
+  void setup_pre_force(int);
+  void pre_force(int);
+  void end_of_step();
+  void post_run();
+  double compute_vector(int);
+  void write_restart(FILE *);
+  void restart(char *);
+
+ private:
+  Iceshear::ContactTally &tally;
+  int every;
+  std::string path;
+  double vmin, vmax, fmin, fmax;
+  int nv, nf;
+  double last_reduced_step;
+  std::vector<double> reduced;   // MPI-summed copy of the scalars
+
+  void reduce_scalars();
+  void write_histogram();
+};
+
+}
+
+#endif
+#endif

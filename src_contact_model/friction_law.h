@@ -1,0 +1,57 @@
+/* ----------------------------------------------------------------------
+   iceshear: rate-dependent ice-ice friction law (Lishman & Polojarvi 2015, eq. 1)
+
+   mu(v) = mu_slow                                            v <= v_low
+         = mu_fast + (mu_slow - mu_fast) log10(v_high/v) / log10(v_high/v_low)
+         = mu_fast                                            v >= v_high
+
+   With mu_slow = 0.7, mu_fast = 0.1, v_low = 1e-6 m/s, v_high = 1e-2 m/s this
+   is mu = 0.1 - 0.15 log10(100 v). mu_slow == mu_fast is constant friction.
+   mu_fast > mu_slow (velocity strengthening) is allowed: the formula is the
+   same log-linear interpolation.
+
+   Header only and free of LIGGGHTS types so the unit test can compile it alone.
+------------------------------------------------------------------------- */
+
+#ifndef ICESHEAR_FRICTION_LAW_H
+#define ICESHEAR_FRICTION_LAW_H
+
+#include <cmath>
+
+namespace Iceshear {
+
+struct FrictionLaw
+{
+    double mu_slow, mu_fast, v_low, v_high;
+    double log_v_high;   // cached log10(v_high)
+    double slope;        // (mu_slow - mu_fast) / log10(v_high / v_low)
+
+    FrictionLaw() : mu_slow(0), mu_fast(0), v_low(1e-6), v_high(1e-2), log_v_high(-2), slope(0) {}
+
+    FrictionLaw(double ms, double mf, double vl, double vh) :
+        mu_slow(ms), mu_fast(mf), v_low(vl), v_high(vh),
+        log_v_high(std::log10(vh)),
+        slope((ms - mf) / std::log10(vh / vl))
+    {}
+
+    // friction coefficient at sliding speed v [m/s]
+    inline double mu(const double v) const
+    {
+        if (mu_slow == mu_fast || v <= v_low) return mu_slow;
+        if (v >= v_high) return mu_fast;
+        return mu_fast + slope * (log_v_high - std::log10(v));
+    }
+};
+
+// parameter check shared by the engine and the unit test; returns NULL when fine
+inline const char * friction_law_error(double ms, double mf, double vl, double vh)
+{
+    if (!(ms >= 0.0) || !(mf >= 0.0)) return "coeffFrictionSlow and coeffFrictionFast must be >= 0";
+    if (!(vl > 0.0)) return "frictionSpeedLow must be > 0 m/s";
+    if (!(vh > vl)) return "frictionSpeedHigh must be > frictionSpeedLow";
+    return 0;
+}
+
+} // namespace Iceshear
+
+#endif

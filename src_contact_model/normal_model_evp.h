@@ -1,0 +1,217 @@
+/* ----------------------------------------------------------------------
+   iceshear: elastic-viscous-plastic normal contact for planar ice blocks
+   (after Hopkins 1992 and Paavilainen et al. 2009; Lishman & Polojarvi 2015).
+
+   pair_style gran model evp tangential <t-model> ...
+   fix wall/gran model evp tangential <t-model> ...
+
+   Per unit out-of-plane thickness t the 2D stiffnesses [Pa] become springs:
+     kn = normalStiffness * t,  kt = tangentialStiffness * t          [N/m]
+   Elastic:  Fe = kn (delta - delta_p), delta = overlap, delta_p = permanent
+             (plastic) overlap of this contact, kept in its history.
+   Plastic:  Fe <= Fp = plasticLimit * t * c, c = chord of the overlap lens
+             in the plane of motion (pair: circle-circle chord; wall:
+             2 sqrt(delta (2 r - delta))). Loading beyond Fp grows delta_p.
+   Viscous:  Fd = -gamma_n vn, gamma_n = 2 zeta sqrt(meff kn), zeta =
+             dampingRatio (fraction of critical); the same zeta gives the
+             tangential dashpot gamma_t = 2 zeta sqrt(meff kt).
+   Fn = max(0, Fe + Fd): compressive only, no freeze bonds.
+
+   Energies go to Iceshear::ContactTally (viscous, plastic, elastic now).
+------------------------------------------------------------------------- */
+
+#ifdef NORMAL_MODEL
+NORMAL_MODEL(EVP,evp,20)
+#else
+#ifndef NORMAL_MODEL_EVP_H_
+#define NORMAL_MODEL_EVP_H_
+#include "contact_models.h"
+#include "normal_model_base.h"
+#include "global_properties.h"
+#include "contact_tally.h"
+#include "atom.h"
+#include "update.h"
+#include "force.h"
+#include "error.h"
+#include <cmath>
+
+namespace LIGGGHTS {
+namespace ContactModels
+{
+  namespace EVP_PARAMS
+  {
+    inline MatrixProperty* createNormalStiffness(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "normalStiffness", caller, sc, 0.0, 1e300); }
+    inline MatrixProperty* createTangentialStiffness(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "tangentialStiffness", caller, sc, 0.0, 1e300); }
+    inline MatrixProperty* createPlasticLimit(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "plasticLimit", caller, sc, 0.0, 1e300); }
+    inline MatrixProperty* createDampingRatio(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "dampingRatio", caller, sc, 0.0, 1e300); }
+    inline ScalarProperty* createOutOfPlaneThickness(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createScalarProperty(r, "outOfPlaneThickness", caller, sc, 1e-300, 1e300); }
+  }
+
+  template<>
+  class NormalModel<EVP> : public NormalModelBase
+  {
+  public:
+    NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
+      NormalModelBase(lmp, hsetup, c),
+      E_n(NULL), E_t(NULL), sigma_p(NULL), zeta(NULL), thickness(0.0),
+      tangential_damping(true),
+      tally(Iceshear::ContactTally::of(lmp)),
+      kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
+    {
+      plastic_offset = hsetup->add_history_value("evp_plastic_overlap", "0");
+    }
+
+    void registerSettings(Settings & settings)
+    {
+      settings.registerOnOff("tangential_damping", tangential_damping, true);
+    }
+
+    inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+
+    void connectToProperties(PropertyRegistry & registry)
+    {
+      registry.registerProperty("normalStiffness", &EVP_PARAMS::createNormalStiffness);
+      registry.registerProperty("tangentialStiffness", &EVP_PARAMS::createTangentialStiffness);
+      registry.registerProperty("plasticLimit", &EVP_PARAMS::createPlasticLimit);
+      registry.registerProperty("dampingRatio", &EVP_PARAMS::createDampingRatio);
+      registry.registerProperty("outOfPlaneThickness", &EVP_PARAMS::createOutOfPlaneThickness);
+      registry.connect("normalStiffness", E_n, "model evp");
+      registry.connect("tangentialStiffness", E_t, "model evp");
+      registry.connect("plasticLimit", sigma_p, "model evp");
+      registry.connect("dampingRatio", zeta, "model evp");
+      registry.connect("outOfPlaneThickness", thickness, "model evp");
+      if (force->cg_active())
+        error->cg(FLERR, "model evp");
+    }
+
+    inline double stressStrainExponent() { return 1.; }
+
+    // chord of the overlap lens in the plane of motion [m]
+    static inline double chord(const SurfacesIntersectData & sidata)
+    {
+      const double ri = sidata.radi;
+      const double dn = sidata.deltan;
+      if (sidata.is_wall)
+      {
+        const double h2 = dn * (2.0*ri - dn);
+        return h2 > 0.0 ? 2.0*sqrt(h2) : 0.0;
+      }
+      const double rj = sidata.radj;
+      const double d = ri + rj - dn;                      // centre distance
+      const double a = (d*d + ri*ri - rj*rj) / (2.0*d);   // centre i to chord
+      const double h2 = ri*ri - a*a;
+      return h2 > 0.0 ? 2.0*sqrt(h2) : 0.0;
+    }
+
+    inline void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+      if (sidata.contact_flags)
+        *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
+      const bool update_history = sidata.computeflag && sidata.shearupdate;
+      const int itype = sidata.itype;
+      const int jtype = sidata.jtype;
+      const double meff = sidata.meff;
+
+      const double kn = E_n[itype][jtype] * thickness;
+      const double kt = E_t[itype][jtype] * thickness;
+      const double z = zeta[itype][jtype];
+      const double gamman = 2.0 * z * sqrt(meff * kn);
+      const double gammat = tangential_damping ? 2.0 * z * sqrt(meff * kt) : 0.0;
+
+      double * const delta_p = &sidata.contact_history[plastic_offset];
+      const double deltan = sidata.deltan;
+
+      // elastic trial force and plastic cap
+      const double Fe_trial = kn * (deltan - *delta_p);
+      const double Fp = sigma_p[itype][jtype] * thickness * chord(sidata);
+      double Fe = Fe_trial;
+      bool yielding = false;
+      if (Fe_trial > Fp)
+      {
+        Fe = Fp;
+        yielding = true;
+      }
+      if (Fe < 0.0) Fe = 0.0;   // lens smaller than the permanent dent: spring not loaded
+
+      const double Fd = -gamman * sidata.vn;
+      double Fn = Fe + Fd;
+      if (Fn < 0.0) Fn = 0.0;   // compressive only
+      const double Fd_eff = Fn - Fe;
+
+      if (update_history)
+      {
+        const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
+        const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
+        if (yielding)
+        {
+          // energy lost from the spring when it yields: (Fe_trial^2 - Fp^2) / (2 kn)
+          tally.plastic[kind] += w * area * 0.5 * (Fe_trial - Fp) * (Fe_trial + Fp) / kn;
+          *delta_p = deltan - Fp / kn;
+          tally.plastic_events += w;
+          tally.n_plastic += w;
+        }
+        tally.viscous[kind] += -w * area * Fd_eff * sidata.vn * update->dt;
+      }
+      {
+        const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
+        const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
+        tally.elastic_n[kind] += w * area * 0.5 * Fe * Fe / kn;
+        tally.n_contacts[kind] += w;
+      }
+
+      sidata.Fn = Fn;
+      sidata.kn = kn;
+      sidata.kt = kt;
+      sidata.gamman = gamman;
+      sidata.gammat = gammat;
+
+      if (sidata.is_wall)
+      {
+        const double Fn_ = Fn * sidata.area_ratio;
+        i_forces.delta_F[0] += Fn_ * sidata.en[0];
+        i_forces.delta_F[1] += Fn_ * sidata.en[1];
+        i_forces.delta_F[2] += Fn_ * sidata.en[2];
+      }
+      else
+      {
+        i_forces.delta_F[0] += Fn * sidata.en[0];
+        i_forces.delta_F[1] += Fn * sidata.en[1];
+        i_forces.delta_F[2] += Fn * sidata.en[2];
+        j_forces.delta_F[0] += -Fn * sidata.en[0];
+        j_forces.delta_F[1] += -Fn * sidata.en[1];
+        j_forces.delta_F[2] += -Fn * sidata.en[2];
+      }
+    }
+
+    void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)
+    {
+      if (scdata.contact_flags)
+        *scdata.contact_flags |= CONTACT_NORMAL_MODEL;   // as the stock normal models do
+      // a new contact starts without permanent deformation
+      if (scdata.contact_history)
+        scdata.contact_history[plastic_offset] = 0.0;
+    }
+
+    void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}
+    void endPass(SurfacesIntersectData&, ForceData&, ForceData&){}
+
+  protected:
+    double ** E_n;
+    double ** E_t;
+    double ** sigma_p;
+    double ** zeta;
+    double thickness;
+    bool tangential_damping;
+    int plastic_offset;
+    Iceshear::ContactTally & tally;
+    const int kind;
+  };
+}
+}
+#endif // NORMAL_MODEL_EVP_H_
+#endif

@@ -1,0 +1,267 @@
+/* ----------------------------------------------------------------------
+   iceshear: incremental Mohr-Coulomb tangential force with a rate-dependent
+   friction coefficient mu(v) (Lishman & Polojarvi 2015, eq. 1).
+
+   pair_style gran model <n-model> tangential rate_dependent ...
+   fix wall/gran model <n-model> tangential rate_dependent ...
+
+   Same incremental (history) spring as `tangential history`; the Coulomb
+   limit is |Ft| <= mu(v) Fn with v = |relative tangential velocity at the
+   contact point| (translation and spin). See friction_law.h for mu(v).
+   With coeffFrictionSlow == coeffFrictionFast this reproduces
+   `tangential history` with coeffFrict = that value, operation for operation.
+
+   Parameters (fix property/global):
+     coeffFrictionSlow, coeffFrictionFast   peratomtypepair  [-]
+     frictionSpeedLow, frictionSpeedHigh    scalar           [m/s]
+
+   Energies go to Iceshear::ContactTally:
+     friction: spring energy released by slip, (|Ft_trial|^2 - |Ft|^2)/(2 kt)
+               = mean force x slipped distance (zero while the contact sticks)
+     paper:    |Ft| v dt for every contact (the measure of the paper's Fig. 5)
+     viscous:  gamma_t v^2 dt of the tangential dashpot (stick only, as history)
+     elastic_t:|Ft_spring|^2/(2 kt) stored now
+     wall_work:F_on_particle . v_wall dt for wall contacts
+------------------------------------------------------------------------- */
+
+#ifdef TANGENTIAL_MODEL
+TANGENTIAL_MODEL(TANGENTIAL_RATE_DEPENDENT,rate_dependent,20)
+#else
+#ifndef TANGENTIAL_MODEL_RATE_DEPENDENT_H_
+#define TANGENTIAL_MODEL_RATE_DEPENDENT_H_
+#include "contact_models.h"
+#include "tangential_model_base.h"
+#include "global_properties.h"
+#include "friction_law.h"
+#include "contact_tally.h"
+#include <cmath>
+#include <vector>
+#include "update.h"
+#include "atom.h"
+#include "error.h"
+
+namespace LIGGGHTS {
+namespace ContactModels
+{
+  namespace RATE_DEPENDENT_PARAMS
+  {
+    inline MatrixProperty* createCoeffFrictionSlow(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "coeffFrictionSlow", caller, sc, 0.0, 1e300); }
+    inline MatrixProperty* createCoeffFrictionFast(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createPerTypePairProperty(r, "coeffFrictionFast", caller, sc, 0.0, 1e300); }
+    inline ScalarProperty* createFrictionSpeedLow(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createScalarProperty(r, "frictionSpeedLow", caller, sc, 1e-300, 1e300); }
+    inline ScalarProperty* createFrictionSpeedHigh(PropertyRegistry & r, const char *caller, bool sc)
+    { return MODEL_PARAMS::createScalarProperty(r, "frictionSpeedHigh", caller, sc, 1e-300, 1e300); }
+  }
+
+  template<>
+  class TangentialModel<TANGENTIAL_RATE_DEPENDENT> : public TangentialModelBase
+  {
+    double ** mu_slow;
+    double ** mu_fast;
+    double v_low, v_high;
+    int history_offset;
+    std::vector<Iceshear::FrictionLaw> law;   // per type pair, flattened
+    int ntypes;
+    Iceshear::ContactTally & tally;
+    const int kind;
+
+  public:
+    TangentialModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase *c) :
+        TangentialModelBase(lmp, hsetup, c),
+        mu_slow(NULL), mu_fast(NULL), v_low(0.0), v_high(0.0), ntypes(0),
+        tally(Iceshear::ContactTally::of(lmp)),
+        kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
+    {
+        history_offset = hsetup->add_history_value("shearx", "1");
+        hsetup->add_history_value("sheary", "1");
+        hsetup->add_history_value("shearz", "1");
+    }
+
+    inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+    inline void registerSettings(Settings &) {}
+
+    inline void connectToProperties(PropertyRegistry & registry)
+    {
+        registry.registerProperty("coeffFrictionSlow", &RATE_DEPENDENT_PARAMS::createCoeffFrictionSlow);
+        registry.registerProperty("coeffFrictionFast", &RATE_DEPENDENT_PARAMS::createCoeffFrictionFast);
+        registry.registerProperty("frictionSpeedLow", &RATE_DEPENDENT_PARAMS::createFrictionSpeedLow);
+        registry.registerProperty("frictionSpeedHigh", &RATE_DEPENDENT_PARAMS::createFrictionSpeedHigh);
+        registry.connect("coeffFrictionSlow", mu_slow, "tangential_model rate_dependent");
+        registry.connect("coeffFrictionFast", mu_fast, "tangential_model rate_dependent");
+        registry.connect("frictionSpeedLow", v_low, "tangential_model rate_dependent");
+        registry.connect("frictionSpeedHigh", v_high, "tangential_model rate_dependent");
+
+        ntypes = registry.max_type();
+        law.assign((ntypes+1)*(ntypes+1), Iceshear::FrictionLaw());
+        for (int i = 1; i <= ntypes; i++)
+            for (int j = 1; j <= ntypes; j++)
+            {
+                const char *msg = Iceshear::friction_law_error(mu_slow[i][j], mu_fast[i][j], v_low, v_high);
+                if (msg)
+                {
+                    char buf[512];
+                    snprintf(buf, sizeof(buf),
+                             "tangential_model rate_dependent: %s (got coeffFrictionSlow=%g, coeffFrictionFast=%g "
+                             "for types %d %d, frictionSpeedLow=%g, frictionSpeedHigh=%g m/s)",
+                             msg, mu_slow[i][j], mu_fast[i][j], i, j, v_low, v_high);
+                    error->all(FLERR, buf);
+                }
+                law[i*(ntypes+1)+j] = Iceshear::FrictionLaw(mu_slow[i][j], mu_fast[i][j], v_low, v_high);
+            }
+    }
+
+    inline void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
+    {
+        const double enx = sidata.en[0];
+        const double eny = sidata.en[1];
+        const double enz = sidata.en[2];
+
+        if(sidata.contact_flags)
+            *sidata.contact_flags |= CONTACT_TANGENTIAL_MODEL;
+
+        // shear history: identical arithmetic to tangential history
+        double * const shear = &sidata.contact_history[history_offset];
+        const bool update_history = sidata.computeflag && sidata.shearupdate;
+        const double dt = update->dt;
+
+        if (update_history) {
+          shear[0] += sidata.vtr1 * dt;
+          shear[1] += sidata.vtr2 * dt;
+          shear[2] += sidata.vtr3 * dt;
+
+          // rotate shear displacements
+          double rsht = shear[0]*enx + shear[1]*eny + shear[2]*enz;
+          shear[0] -= rsht * enx;
+          shear[1] -= rsht * eny;
+          shear[2] -= rsht * enz;
+        }
+
+        const double shrmag = sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
+        const double kt = sidata.kt;
+        const double vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
+        const double xmu = law[sidata.itype*(ntypes+1)+sidata.jtype].mu(vrel);
+
+        double Ft1 = -(kt * shear[0]);
+        double Ft2 = -(kt * shear[1]);
+        double Ft3 = -(kt * shear[2]);
+
+        const double Ft_shear = kt * shrmag;
+        const double Ft_friction = xmu * fabs(sidata.Fn);
+
+        double e_friction = 0.0, e_viscous = 0.0, Ft_spring = Ft_shear;
+        bool sliding = false;
+        if (Ft_shear > Ft_friction) {
+          if (shrmag != 0.0) {
+            const double ratio = Ft_friction / Ft_shear;
+            Ft1 *= ratio;
+            Ft2 *= ratio;
+            Ft3 *= ratio;
+            if (update_history)
+            {
+                shear[0] = -Ft1/kt;
+                shear[1] = -Ft2/kt;
+                shear[2] = -Ft3/kt;
+                e_friction = 0.5 * (Ft_shear - Ft_friction) * (Ft_shear + Ft_friction) / kt;
+            }
+            Ft_spring = Ft_friction;
+            sliding = true;
+          }
+          else Ft1 = Ft2 = Ft3 = 0.0;
+        }
+        else
+        {
+          const double gammat = sidata.gammat;
+          Ft1 -= (gammat*sidata.vtr1);
+          Ft2 -= (gammat*sidata.vtr2);
+          Ft3 -= (gammat*sidata.vtr3);
+          e_viscous = gammat * vrel * vrel * dt;
+        }
+
+        // energy tally (only on real steps, not in setup)
+        {
+            const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
+            const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
+            const double wa = w * area;
+            tally.elastic_t[kind] += wa * 0.5 * Ft_spring * Ft_spring / kt;
+            if (update_history)
+            {
+                const double Ftmag = sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
+                const double e_paper = Ftmag * vrel * dt;
+                tally.friction[kind] += wa * e_friction;
+                tally.paper[kind] += wa * e_paper;
+                tally.viscous[kind] += wa * e_viscous;
+                tally.contact_steps += w;
+                if (sliding) { tally.slip_events += w; tally.n_sliding += w; }
+                tally.bin(kind, vrel, Ftmag * area, wa * e_paper, wa * e_friction);
+            }
+        }
+
+        // forces & torques
+        const double tor1 = eny * Ft3 - enz * Ft2;
+        const double tor2 = enz * Ft1 - enx * Ft3;
+        const double tor3 = enx * Ft2 - eny * Ft1;
+
+        double torque_i[3];
+        double torque_j[3];
+        torque_i[0] = -sidata.cri * tor1;
+        torque_i[1] = -sidata.cri * tor2;
+        torque_i[2] = -sidata.cri * tor3;
+        if (!sidata.is_wall)
+        {
+            torque_j[0] = -sidata.crj * tor1;
+            torque_j[1] = -sidata.crj * tor2;
+            torque_j[2] = -sidata.crj * tor3;
+        }
+
+        if(sidata.is_wall)
+        {
+            const double area_ratio = sidata.area_ratio;
+            i_forces.delta_F[0] += Ft1 * area_ratio;
+            i_forces.delta_F[1] += Ft2 * area_ratio;
+            i_forces.delta_F[2] += Ft3 * area_ratio;
+            i_forces.delta_torque[0] += torque_i[0] * area_ratio;
+            i_forces.delta_torque[1] += torque_i[1] * area_ratio;
+            i_forces.delta_torque[2] += torque_i[2] * area_ratio;
+            // work done by the wall on the particle this step (normal + tangential force so far)
+            if (update_history && sidata.v_j)
+                tally.wall_work += (i_forces.delta_F[0]*sidata.v_j[0] + i_forces.delta_F[1]*sidata.v_j[1] +
+                                    i_forces.delta_F[2]*sidata.v_j[2]) * dt;
+        }
+        else
+        {
+            i_forces.delta_F[0] += Ft1;
+            i_forces.delta_F[1] += Ft2;
+            i_forces.delta_F[2] += Ft3;
+            j_forces.delta_F[0] += -Ft1;
+            j_forces.delta_F[1] += -Ft2;
+            j_forces.delta_F[2] += -Ft3;
+            i_forces.delta_torque[0] += torque_i[0];
+            i_forces.delta_torque[1] += torque_i[1];
+            i_forces.delta_torque[2] += torque_i[2];
+
+            j_forces.delta_torque[0] += torque_j[0];
+            j_forces.delta_torque[1] += torque_j[1];
+            j_forces.delta_torque[2] += torque_j[2];
+        }
+    }
+
+    inline void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)
+    {
+        if(scdata.contact_flags) *scdata.contact_flags &= ~CONTACT_TANGENTIAL_MODEL;
+        if(!scdata.contact_history)
+          return;
+        double * const shear = &scdata.contact_history[history_offset];
+        shear[0] = 0.0;
+        shear[1] = 0.0;
+        shear[2] = 0.0;
+    }
+
+    inline void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}
+    inline void endPass(SurfacesIntersectData&, ForceData&, ForceData&){}
+  };
+}
+}
+#endif // TANGENTIAL_MODEL_RATE_DEPENDENT_H_
+#endif

@@ -64,6 +64,7 @@ namespace ContactModels
       kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
     {
       plastic_offset = hsetup->add_history_value("evp_plastic_overlap", "0");
+      hsetup->add_history_value("evp_elastic_force", "0");   // Fe of the previous step
     }
 
     void registerSettings(Settings & settings)
@@ -149,13 +150,16 @@ namespace ContactModels
         const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
         if (yielding)
         {
-          // energy lost from the spring when it yields: (Fe_trial^2 - Fp^2) / (2 kn)
-          tally.plastic[kind] += w * area * 0.5 * (Fe_trial - Fp) * (Fe_trial + Fp) / kn;
+          // mean force of the step times the plastic increment (Fe_trial - Fp)/kn:
+          // trapezoidal work, as for the tangential slip
+          const double Fe_old = delta_p[1];
+          tally.plastic[kind] += w * area * 0.5 * (Fe_old + Fp) * (Fe_trial - Fp) / kn;
           *delta_p = deltan - Fp / kn;
           tally.plastic_events += w;
           tally.n_plastic += w;
         }
         tally.viscous[kind] += -w * area * Fd_eff * sidata.vn * update->dt;
+        delta_p[1] = Fe;
       }
       {
         const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
@@ -194,7 +198,10 @@ namespace ContactModels
         *scdata.contact_flags |= CONTACT_NORMAL_MODEL;   // as the stock normal models do
       // a new contact starts without permanent deformation
       if (scdata.contact_history)
+      {
         scdata.contact_history[plastic_offset] = 0.0;
+        scdata.contact_history[plastic_offset+1] = 0.0;
+      }
     }
 
     void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}

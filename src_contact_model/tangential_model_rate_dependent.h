@@ -16,8 +16,8 @@
      frictionSpeedLow, frictionSpeedHigh    scalar           [m/s]
 
    Energies go to Iceshear::ContactTally:
-     friction: spring energy released by slip, (|Ft_trial|^2 - |Ft|^2)/(2 kt)
-               = mean force x slipped distance (zero while the contact sticks)
+     friction: (|Ft_old| + |Ft|)/2 x slipped distance (|Ft_trial| - |Ft|)/kt, the
+               work of Ft over the slipped part of the displacement (zero in stick)
      paper:    |Ft| v dt for every contact (the measure of the paper's Fig. 5)
      viscous:  gamma_t v^2 dt of the tangential dashpot (stick only, as history)
      elastic_t:|Ft_spring|^2/(2 kt) stored now
@@ -125,6 +125,8 @@ namespace ContactModels
         double * const shear = &sidata.contact_history[history_offset];
         const bool update_history = sidata.computeflag && sidata.shearupdate;
         const double dt = update->dt;
+        // spring length before this step's increment: its force is the start-of-step force
+        const double shrmag_old = sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
 
         if (update_history) {
           shear[0] += sidata.vtr1 * dt;
@@ -163,7 +165,10 @@ namespace ContactModels
                 shear[0] = -Ft1/kt;
                 shear[1] = -Ft2/kt;
                 shear[2] = -Ft3/kt;
-                e_friction = 0.5 * (Ft_shear - Ft_friction) * (Ft_shear + Ft_friction) / kt;
+                // work of the mean force over this step, (|Ft_old| + |Ft|)/2, along the
+                // slipped displacement (|Ft_trial| - |Ft|)/kt: consistent with the
+                // trapezoidal work of velocity Verlet, so the energy books close
+                e_friction = 0.5 * (kt * shrmag_old + Ft_friction) * (Ft_shear - Ft_friction) / kt;
             }
             Ft_spring = Ft_friction;
             sliding = true;

@@ -1,0 +1,27 @@
+# iceshear — see README.md. `bash tools/setup.sh <target>` installs everything first;
+# these targets assume that was done once.
+CORES ?= 2
+PY := .venv/bin/python
+
+.PHONY: engine test test-fast campaign ci-campaign bench clean-results
+
+engine:            ## build (or re-link the cached) engine: bin/liggghts, lib/libliggghts.so
+	bash engine/build.sh
+
+test: engine       ## the full test suite (unit + engine tests + CI campaign)
+	$(PY) -m pytest -q tests
+
+test-fast: engine  ## unit tests and quick engine tests only
+	$(PY) -m pytest -q -m "not campaign and not slow" tests
+
+campaign: engine   ## the paper campaign (4 cases x 2 sizes x 2 seeds), report in results/
+	.venv/bin/snakemake --cores $(CORES)
+
+ci-campaign: engine
+	.venv/bin/snakemake --cores $(CORES) --configfile config/ci.yaml
+
+bench: engine      ## benchmark: stock hooke/stiffness+history vs evp+rate_dependent (wall-time ratio)
+	$(PY) tools/bench_contact.py
+
+clean-results:
+	rm -rf results .snakemake

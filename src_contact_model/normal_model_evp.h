@@ -17,7 +17,8 @@
              tangential dashpot gamma_t = 2 zeta sqrt(meff kt).
    Fn = max(0, Fe + Fd): compressive only, no freeze bonds.
 
-   Energies go to Iceshear::ContactTally (viscous, plastic, elastic now).
+   Energies go to Iceshear::ContactTally (viscous, plastic, elastic now), each as the
+   trapezoidal work of its force over the step, as velocity Verlet integrates it.
 ------------------------------------------------------------------------- */
 
 #ifdef NORMAL_MODEL
@@ -65,6 +66,7 @@ namespace ContactModels
     {
       plastic_offset = hsetup->add_history_value("evp_plastic_overlap", "0");
       hsetup->add_history_value("evp_elastic_force", "0");   // Fe of the previous step
+      hsetup->add_history_value("evp_damping_force", "0");   // dashpot force of the previous step
     }
 
     void registerSettings(Settings & settings)
@@ -158,8 +160,10 @@ namespace ContactModels
           tally.plastic_events += w;
           tally.n_plastic += w;
         }
-        tally.viscous[kind] += -w * area * Fd_eff * sidata.vn * update->dt;
+        // trapezoidal work of the dashpot over this step's overlap increment -vn dt
+        tally.viscous[kind] += -w * area * 0.5 * (delta_p[2] + Fd_eff) * sidata.vn * update->dt;
         delta_p[1] = Fe;
+        delta_p[2] = Fd_eff;
       }
       {
         const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
@@ -201,6 +205,7 @@ namespace ContactModels
       {
         scdata.contact_history[plastic_offset] = 0.0;
         scdata.contact_history[plastic_offset+1] = 0.0;
+        scdata.contact_history[plastic_offset+2] = 0.0;
       }
     }
 

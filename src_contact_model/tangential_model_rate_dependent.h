@@ -19,7 +19,7 @@
      friction: (|Ft_old| + |Ft|)/2 x slipped distance (|Ft_trial| - |Ft|)/kt, the
                work of Ft over the slipped part of the displacement (zero in stick)
      paper:    |Ft| v dt for every contact (the measure of the paper's Fig. 5)
-     viscous:  gamma_t v^2 dt of the tangential dashpot (stick only, as history)
+     viscous:  trapezoidal work of the tangential dashpot (stick only, as history)
      elastic_t:|Ft_spring|^2/(2 kt) stored now
      wall_work:F_on_particle . v_wall dt for wall contacts
 ------------------------------------------------------------------------- */
@@ -62,6 +62,7 @@ namespace ContactModels
     double ** mu_fast;
     double v_low, v_high;
     int history_offset;
+    int damp_offset;
     std::vector<Iceshear::FrictionLaw> law;   // per type pair, flattened
     int ntypes;
     Iceshear::ContactTally & tally;
@@ -77,6 +78,10 @@ namespace ContactModels
         history_offset = hsetup->add_history_value("shearx", "1");
         hsetup->add_history_value("sheary", "1");
         hsetup->add_history_value("shearz", "1");
+        // tangential dashpot force of the previous step, for its trapezoidal work
+        damp_offset = hsetup->add_history_value("rd_dampx", "1");
+        hsetup->add_history_value("rd_dampy", "1");
+        hsetup->add_history_value("rd_dampz", "1");
     }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -152,7 +157,8 @@ namespace ContactModels
         const double Ft_shear = kt * shrmag;
         const double Ft_friction = xmu * fabs(sidata.Fn);
 
-        double e_friction = 0.0, e_viscous = 0.0, Ft_spring = Ft_shear;
+        double e_friction = 0.0, Ft_spring = Ft_shear;
+        double Fdamp[3] = {0.0, 0.0, 0.0};
         bool sliding = false;
         if (Ft_shear > Ft_friction) {
           if (shrmag != 0.0) {
@@ -181,7 +187,9 @@ namespace ContactModels
           Ft1 -= (gammat*sidata.vtr1);
           Ft2 -= (gammat*sidata.vtr2);
           Ft3 -= (gammat*sidata.vtr3);
-          e_viscous = gammat * vrel * vrel * dt;
+          Fdamp[0] = -gammat*sidata.vtr1;
+          Fdamp[1] = -gammat*sidata.vtr2;
+          Fdamp[2] = -gammat*sidata.vtr3;
         }
 
         // energy tally (only on real steps, not in setup)
@@ -192,6 +200,12 @@ namespace ContactModels
             tally.elastic_t[kind] += wa * 0.5 * Ft_spring * Ft_spring / kt;
             if (update_history)
             {
+                double * const damp_old = &sidata.contact_history[damp_offset];
+                // trapezoidal work of the dashpot over the displacement vtr dt
+                const double e_viscous = -0.5 * ((damp_old[0] + Fdamp[0]) * sidata.vtr1 +
+                                                 (damp_old[1] + Fdamp[1]) * sidata.vtr2 +
+                                                 (damp_old[2] + Fdamp[2]) * sidata.vtr3) * dt;
+                damp_old[0] = Fdamp[0]; damp_old[1] = Fdamp[1]; damp_old[2] = Fdamp[2];
                 const double Ftmag = sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
                 const double e_paper = Ftmag * vrel * dt;
                 tally.friction[kind] += wa * e_friction;
@@ -261,6 +275,8 @@ namespace ContactModels
         shear[0] = 0.0;
         shear[1] = 0.0;
         shear[2] = 0.0;
+        double * const damp_old = &scdata.contact_history[damp_offset];
+        damp_old[0] = damp_old[1] = damp_old[2] = 0.0;
     }
 
     inline void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}

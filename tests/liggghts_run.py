@@ -27,8 +27,9 @@ def run_deck(deck: Path, cwd: Path, variables: Optional[Mapping[str, object]] = 
     for k, v in (variables or {}).items():
         cmd += ["-var", str(k), str(v)]
     cwd.mkdir(parents=True, exist_ok=True)
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    log = (cwd / "log.liggghts").read_text() if (cwd / "log.liggghts").exists() else ""
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace",
+                          timeout=timeout)
+    log = (cwd / "log.liggghts").read_text(errors="replace") if (cwd / "log.liggghts").exists() else ""
     if proc.returncode != 0 or "ERROR" in proc.stdout:
         tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-25:])
         raise RuntimeError(f"{' '.join(cmd)} failed (rc {proc.returncode}):\n{tail}")

@@ -1,0 +1,289 @@
+"""Analytic tests of our contact sub-models (normal `evp`, tangential `rate_dependent`) and of
+the energy tally of `fix contact/energy`, each on a tiny deck in tests/decks/.
+
+Tolerances: where the model imposes a value exactly (Coulomb limit while sliding, plastic cap),
+we ask for 1e-6 relative — the only error is floating-point round-off of a few operations.
+Where time integration enters, the tolerance is derived from the step (stated at each test).
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from liggghts_run import DECKS, REPO, run_deck, thermo_blocks
+
+pytestmark = pytest.mark.engine
+
+
+def eq1(v: float) -> float:
+    """The paper's eq. 1, written as printed (independent of our implementations)."""
+    if v <= 1e-6:
+        return 0.7
+    if v >= 1e-2:
+        return 0.1
+    return 0.1 - 0.15 * math.log10(100 * v)
+
+
+# ---------------------------------------------------------------------------------------
+# mu(v): a held sphere on a wall sliding at v
+# ---------------------------------------------------------------------------------------
+SPEEDS = [1e-7, 5e-7, 1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1]
+
+
+@pytest.mark.parametrize("v", SPEEDS)
+def test_ft_over_fn_is_mu_of_v(liggghts, tmp_path, v):
+    # wall travel 1e-9 m per step: 2000 steps reach the Coulomb limit (mu Fn / kt <= 1.9e-6 m)
+    log = run_deck(DECKS / "slide_wall.in", tmp_path, {"v": v})
+    last = thermo_blocks(log)[-1]
+    ft, fn = last["hold[1]"][-1], last["hold[2]"][-1]
+    assert fn == pytest.approx(4.0, rel=1e-9)  # kn * delta0 = 4e8 Pa * 0.01 m * 1e-6 m
+    # sliding: |Ft| = mu(v) Fn is imposed by rescaling, so only round-off remains (1e-6);
+    # the issue asks for 1 %
+    assert ft / fn == pytest.approx(eq1(v), rel=1e-6)
+
+
+def test_constant_mu_is_flat(liggghts, tmp_path):
+    for v in (1e-7, 1e-4, 1e-1):
+        log = run_deck(DECKS / "slide_wall.in", tmp_path / f"v{v}",
+                       {"v": v, "mu_slow": 0.4, "mu_fast": 0.4})
+        last = thermo_blocks(log)[-1]
+        assert last["hold[1]"][-1] / last["hold[2]"][-1] == pytest.approx(0.4, rel=1e-6)
+
+
+@pytest.mark.parametrize("bad,needle", [
+    ({"v_low": 1e-2, "v_high": 1e-6}, "frictionSpeedHigh must be > frictionSpeedLow"),
+    ({"mu_slow": -0.1}, "coeffFrictionSlow requires values between"),
+])
+def test_bad_friction_parameters_are_rejected(liggghts, tmp_path, bad, needle):
+    with pytest.raises(RuntimeError) as err:
+        run_deck(DECKS / "slide_wall.in", tmp_path, {"v": 1e-4, "nstick": 10, "nslide": 10, **bad})
+    assert needle in str(err.value)
+
+
+# ---------------------------------------------------------------------------------------
+# energy histograms on the sliding sphere
+# ---------------------------------------------------------------------------------------
+def test_histogram_totals_on_steady_sliding(liggghts, tmp_path):
+    v, n_stick, n_settle, n_slide = 2e-4, 500, 3000, 2000
+    dt = 1e-9 / v
+    # deck runs nstick then nslide; use three runs: stick-only, settle, sliding window
+    deck = tmp_path / "slide3.in"
+    text = (DECKS / "slide_wall.in").read_text()
+    text = text.replace("run ${nstick}\nrun ${nslide}",
+                        f"run {n_stick}\nrun {n_settle}\nrun {n_slide}")
+    deck.write_text(text)
+    log = run_deck(deck, tmp_path, {"v": v})
+    stick, settle, slide = thermo_blocks(log)
+
+    # stick phase: kt v t stays below mu Fn for 500 steps (0.5e-6 m < 1.6e-6 m)
+    assert stick["ce[2]"][-1] == 0.0, "true friction must stay zero while the contact sticks"
+    # paper measure in stick: sum_k (kt v k dt + gamma_t v) v dt
+    kt, zeta, m = 1.5e6, 0.3, 917 * 4 / 3 * math.pi * 0.005**3
+    gt = 2 * zeta * math.sqrt(m * kt)
+    n = n_stick
+    expected = kt * v * v * dt * dt * n * (n + 1) / 2 + gt * v * v * dt * n
+    assert stick["ce[4]"][-1] == pytest.approx(expected, rel=1e-6)
+
+    # steady sliding window: both totals grow by Ft v t_slide; the friction measure exceeds
+    # it by the last step's elastic increment, kt v dt / (2 Ft) ~ 5e-4 relative (< 0.5 %)
+    ft = slide["hold[1]"][-1]
+    work = ft * v * n_slide * dt
+    assert slide["ce[2]"][-1] - slide["ce[2]"][0] == pytest.approx(work, rel=5e-3)
+    assert slide["ce[4]"][-1] - slide["ce[4]"][0] == pytest.approx(work, rel=5e-3)
+
+    hist = pd.read_csv(tmp_path / "slide_hist.csv")
+    pw = hist[hist.contact == "pw"]
+    assert hist[hist.contact == "pp"][["e_paper", "e_friction"]].to_numpy().sum() == 0.0
+    # the histogram holds everything the totals hold (nothing dropped)
+    assert pw.e_friction.sum() == pytest.approx(slide["ce[2]"][-1], rel=1e-9)
+    assert pw.e_paper.sum() == pytest.approx(slide["ce[4]"][-1], rel=1e-9)
+    # all friction energy sits in the bin of (v, Ft)
+    lv, lf = math.log10(v), math.log10(ft)
+    in_bin = pw[(pw.logv_lo <= lv) & (lv < pw.logv_hi) & (pw.logf_lo <= lf) & (lf < pw.logf_hi)]
+    assert len(in_bin) == 1
+    assert in_bin.e_friction.iloc[0] == pytest.approx(pw.e_friction.sum(), rel=1e-12)
+    assert in_bin.e_paper.iloc[0] >= slide["ce[4]"][-1] - slide["ce[4]"][0]
+    # under/overflow rows exist, so out-of-range contacts are counted, not dropped
+    assert np.isneginf(pw.logv_lo).any() and np.isposinf(pw.logf_hi).any()
+
+
+# ---------------------------------------------------------------------------------------
+# incline: stick below atan(mu_slow), slide above; energy closes
+# ---------------------------------------------------------------------------------------
+def incline(tmp_path: Path, theta: float, **extra) -> dict:
+    log = run_deck(DECKS / "incline.in", tmp_path / f"theta{theta}", {"theta": theta, **extra})
+    return thermo_blocks(log)[-1]
+
+
+@pytest.mark.parametrize("theta", [20.0, 30.0, 34.0])
+def test_block_sticks_below_atan_mu_slow(liggghts, tmp_path, theta):
+    # Tilted slowly (0.1 s): the springs load at ~3e-8 m/s, far below v_low, so mu = mu_slow.
+    # A sudden tilt makes the springs ring at g sin(theta)/omega ~ 1e-4 m/s, where
+    # mu(1e-4) = 0.4 < tan(30 deg): the block then slips and runs away (velocity weakening);
+    # test_sudden_tilt_destabilises_rate_dependent_block pins that down.
+    th = incline(tmp_path, theta, t_ramp=0.1, t_end=0.2)
+    # creep bound: the two tangential springs carry m g sin(theta): m g / (2 kt) < 3.1e-9 m
+    assert abs(th["x"][-1]) < 1e-8
+    assert abs(th["vx"][-1]) < 1e-6
+
+
+@pytest.mark.parametrize("theta", [30.0, 34.0])
+def test_block_sticks_constant_mu_even_when_tilted_suddenly(liggghts, tmp_path, theta):
+    th = incline(tmp_path, theta, mu_fast=0.7)
+    assert abs(th["x"][-1]) < 1e-8
+
+
+def test_sudden_tilt_destabilises_rate_dependent_block(liggghts, tmp_path):
+    th = incline(tmp_path, 30.0)
+    a = 9.81 * (math.sin(math.radians(30)) - 0.1 * math.cos(math.radians(30)))
+    # after the slip starts, mu = mu_fast: the block accelerates at g (sin - 0.1 cos)
+    assert th["x"][-1] > 0.01
+    assert np.diff(th["vx"])[-1] / np.diff(th["Time"])[-1] == pytest.approx(a, rel=1e-3)
+
+
+def test_block_slides_above_atan_mu_constant(liggghts, tmp_path):
+    theta, mu = 40.0, 0.7
+    th = incline(tmp_path, theta, mu_fast=mu)
+    t = th["Time"][-1]
+    a = 9.81 * (math.sin(math.radians(theta)) - mu * math.cos(math.radians(theta)))
+    # onset takes the springs' elastic range (~1e-9 m): negligible against 0.02 m
+    assert th["x"][-1] == pytest.approx(0.5 * a * t * t, rel=1e-3)
+    assert th["vx"][-1] == pytest.approx(a * t, rel=1e-3)
+
+
+def test_block_slides_rate_dependent_as_ode(liggghts, tmp_path):
+    theta = 36.0  # just above atan(0.7) = 34.99 deg: slow start, then mu(v) drops
+    th = incline(tmp_path, theta, t_end=0.3)
+    s, c, g = math.sin(math.radians(theta)), math.cos(math.radians(theta)), 9.81
+    # dv/dt = g (sin - mu(v) cos) by RK4 with a fine step; sticking needs a seed speed:
+    # the engine starts at v = 0 with mu(0) = 0.7 < tan(36 deg), so sliding starts at once
+    v, x, h = 0.0, 0.0, 1e-5
+    acc = lambda u: g * (s - eq1(u) * c)  # noqa: E731
+    for _ in range(int(round(th["Time"][-1] / h))):
+        k1 = acc(v); k2 = acc(v + 0.5 * h * k1); k3 = acc(v + 0.5 * h * k2); k4 = acc(v + h * k3)
+        x += h * v + h * h / 6 * (k1 + k2 + k3)
+        v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    # 1 %: the engine's mu uses the half-step velocity; the ODE is smooth except at the kinks
+    assert th["vx"][-1] == pytest.approx(v, rel=1e-2)
+    assert th["x"][-1] == pytest.approx(x, rel=1e-2)
+
+
+@pytest.mark.parametrize("theta,mu_fast", [(40.0, 0.1), (40.0, 0.7), (36.0, 0.1)])
+def test_incline_energy_budget_closes(liggghts, tmp_path, theta, mu_fast):
+    th = incline(tmp_path, theta, mu_fast=mu_fast)
+    work_gravity = th["wg"][-1]
+    stored = th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1]
+    dissipated = th["ce[2]"][-1] + th["ce[5]"][-1]
+    # velocity Verlet with trapezoidal work: closure is exact but for a boundary term of
+    # order F^2 dt^2 / m; 1e-4 of the work in is far above that and far below any real leak
+    assert dissipated > 0
+    assert stored + dissipated == pytest.approx(work_gravity, rel=1e-4)
+    # friction work = mu(v) N x summed: the paper measure and true friction agree while sliding
+    assert th["ce[2]"][-1] == pytest.approx(th["ce[4]"][-1], rel=1e-3)
+
+
+# ---------------------------------------------------------------------------------------
+# constant mu: rate_dependent == stock history
+# ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("normal", ["hooke/stiffness", "evp"])
+def test_constant_mu_matches_stock_history(liggghts, tmp_path, normal):
+    dumps = {}
+    for tangential in ("history", "rate_dependent"):
+        out = tmp_path / f"{tangential}.dump"
+        log = run_deck(DECKS / "packed_box.in", tmp_path / tangential,
+                       {"normal": normal, "tangential": tangential, "mu": 0.4, "out": out})
+        dumps[tangential] = np.loadtxt(out, skiprows=9)
+        ke = thermo_blocks(log)[-1]["ke"]
+    # 20000 steps (> 1000), 60 spheres poured onto the floor: they collided and lost energy
+    assert ke[-1] < 0.5 * ke.max()
+    a, b = dumps["history"], dumps["rate_dependent"]
+    assert a.shape == b.shape == (60, 13)
+    # same operations in the same order: identical to the last bit (round-off bound 1e-12)
+    assert np.max(np.abs(a - b)) <= 1e-12
+
+
+# ---------------------------------------------------------------------------------------
+# normal evp: elastic rebound, restitution, plastic cap
+# ---------------------------------------------------------------------------------------
+def collide(tmp_path: Path, zeta: float) -> dict:
+    log = run_deck(DECKS / "normal_pair.in", tmp_path / f"z{zeta}",
+                   {"mode": "collide", "damping": zeta, "v0": 0.1, "dt": 1e-7})
+    return thermo_blocks(log)[-1]
+
+
+def test_elastic_rebound_without_dashpot(liggghts, tmp_path):
+    th = collide(tmp_path, 0.0)
+    assert th["vx2"][-1] == pytest.approx(0.1, rel=1e-4)  # e = 1; O(dt omega)^2 ~ 1e-4
+    # contact duration pi sqrt(m / kn): sphere 1 is frozen, which LIGGGHTS treats as
+    # infinitely heavy (meff = m of the moving sphere)
+    m = 917 * 4 / 3 * math.pi * 0.005**3
+    t_c = math.pi * math.sqrt(m / 4.0e6)
+    touching = th["Time"][th["overlap"] > 0]
+    assert touching.max() - touching.min() == pytest.approx(t_c, abs=2e-7)  # 2 steps
+    assert th["ce[5]"][-1] == 0.0
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.3, 0.6])
+def test_restitution_of_dashpot(liggghts, tmp_path, zeta):
+    th = collide(tmp_path, zeta)
+    # linear spring-dashpot, compressive only: contact ends when kn d + gamma d' = 0, at
+    # omega_d t* = pi - atan(2 z sqrt(1-z^2) / (1-2 z^2)) (z < 1/sqrt 2); e = -d'(t*)/v0
+    w = math.sqrt(4.0e6 / (917 * 4 / 3 * math.pi * 0.005**3))  # meff = m (frozen partner)
+    wd = w * math.sqrt(1 - zeta**2)
+    t = (math.pi - math.atan2(2 * zeta * math.sqrt(1 - zeta**2), 1 - 2 * zeta**2)) / wd
+    e = math.exp(-zeta * w * t) * -(math.cos(wd * t) - zeta * w / wd * math.sin(wd * t))
+    # dt = 1e-7 s resolves the 2.4e-5 s contact with ~240 steps: 0.5 %
+    assert th["vx2"][-1] / 0.1 == pytest.approx(e, rel=5e-3)
+    # the kinetic energy lost is the viscous dissipation counted by the tally (trapezoidal
+    # dashpot work, consistent with velocity Verlet: round-off plus O((omega dt)^2) ~ 1e-5)
+    m2 = 917 * 4 / 3 * math.pi * 0.005**3
+    lost = 0.5 * m2 * (0.1**2 - th["vx2"][-1] ** 2)
+    assert th["ce[5]"][-1] == pytest.approx(lost, rel=1e-4)
+
+
+def test_plastic_limit_caps_force(liggghts, tmp_path):
+    sigma_p, t, r, kn = 1e7, 0.01, 0.005, 4.0e6
+    log = run_deck(DECKS / "normal_pair.in", tmp_path,
+                   {"mode": "press", "plastic": sigma_p, "v0": 1e-3, "dt": 1e-6, "depth": 1e-4})
+    load, unload = thermo_blocks(log)
+    d, f = load["overlap"], -load["fx1"]
+    chord = 2 * np.sqrt(np.clip(r * r - ((2 * r - d) / 2) ** 2, 0, None))
+    cap = sigma_p * t * chord
+    elastic = d < 1e-5  # crossover kn d = cap at d = 1.25e-5 m
+    assert np.allclose(f[elastic & (d > 0)], kn * d[elastic & (d > 0)], rtol=1e-6)
+    assert np.allclose(f[d > 1.5e-5], cap[d > 1.5e-5], rtol=1e-6)
+    assert load["ce[13]"][-1] == 1  # one contact at the limit now
+    # unloading: slope kn from the cap, force zero at the permanent overlap, never tensile
+    du, fu = unload["overlap"], -unload["fx1"]
+    assert fu.min() >= 0.0
+    dp = d[-1] - f[-1] / kn
+    loaded = fu > 0
+    assert np.allclose(fu[loaded], kn * (du[loaded] - dp), rtol=1e-6)
+    # energy: the work of the load-unload loop is the plastic dissipation
+    dd = np.concatenate([d, du])
+    ff = np.concatenate([f, fu])
+    loop_work = np.trapezoid(ff, dd)
+    # thermo every 2000 steps of 1e-9 m: trapezoid error of the loop integral ~0.5 %
+    assert unload["ce[6]"][-1] == pytest.approx(loop_work, rel=1e-2)
+    assert unload["ce[7]"][-1] == 0.0
+
+
+# ---------------------------------------------------------------------------------------
+# C++ unit test of mu(v) alone
+# ---------------------------------------------------------------------------------------
+def test_friction_law_cpp_unit(tmp_path):
+    cxx = shutil.which("g++") or shutil.which("c++")
+    assert cxx, "a C++ compiler is needed (build-essential)"
+    exe = tmp_path / "test_friction_law"
+    subprocess.run([cxx, "-std=c++11", "-O2", "-Wall", "-Werror", f"-I{REPO / 'src_contact_model'}",
+                    str(REPO / "tests" / "cpp" / "test_friction_law.cpp"), "-o", str(exe)], check=True)
+    out = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout
+    assert " 0 failed" in out.stdout

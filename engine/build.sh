@@ -69,12 +69,14 @@ OUR_FILES=$(cd "$REPO" && find engine/patches engine/build.sh engine/user.whitel
 KEY=$( { echo "$SRC_HASH"; (cd "$REPO" && sha256sum $OUR_FILES); } | sha256sum | cut -c1-16)
 PREFIX="$CACHE/engine/$KEY"
 
+# (re)point a link only when its target changes, so its mtime stays put for Snakemake
+relink() { [ "$(readlink "$2" 2>/dev/null)" = "$1" ] || ln -sfn "$1" "$2"; }
 link_into_repo() {
   mkdir -p "$REPO/bin"
-  ln -sfn "$PREFIX/bin/liggghts" "$REPO/bin/liggghts"
-  ln -sfn "$PREFIX/lib" "$REPO/lib"
-  ln -sfn "$PREFIX/src" "$REPO/engine/src.current"
-  echo "$KEY" > "$REPO/engine/.current-key"
+  relink "$PREFIX/bin/liggghts" "$REPO/bin/liggghts"
+  relink "$PREFIX/lib" "$REPO/lib"
+  relink "$PREFIX/src" "$REPO/engine/src.current"
+  [ "$(cat "$REPO/engine/.current-key" 2>/dev/null)" = "$KEY" ] || echo "$KEY" > "$REPO/engine/.current-key"
 }
 
 if [ -x "$PREFIX/bin/liggghts" ] && [ -f "$PREFIX/lib/libliggghts.so" ] && [ -f "$PREFIX/.complete" ]; then
@@ -85,6 +87,16 @@ fi
 
 # ---- 3. prepare a patched tree at a fixed path (fixed so ccache hits across keys) --------
 WORK="$CACHE/work"
+# one build at a time per cache (two clones building at once would share $WORK)
+mkdir -p "$CACHE"
+exec 9>"$CACHE/.build.lock"
+if ! flock -n 9; then
+  log "another build holds $CACHE/.build.lock; waiting"
+  flock 9
+fi
+if [ -x "$PREFIX/bin/liggghts" ] && [ -f "$PREFIX/.complete" ]; then
+  link_into_repo; log "built meanwhile by another process: $KEY"; exit 0
+fi
 TREE="$WORK/LIGGGHTS-PUBLIC"
 rm -rf "$TREE"
 mkdir -p "$TREE"

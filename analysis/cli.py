@@ -1,0 +1,189 @@
+"""Thin command-line entry points called by the Snakefile: ``python -m analysis.cli <command>``.
+
+Each command reads its inputs, calls the library, and writes its outputs atomically.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+
+def _cfg(s: str) -> dict:
+    if s.startswith("@"):
+        return json.loads(Path(s[1:]).read_text())
+    return json.loads(s)
+
+
+def cmd_templates(a) -> int:
+    """Run tools/make_templates.py into a temporary folder, then move the result into place."""
+    out = Path(a.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        cmd = [sys.executable, a.tool, "--size", a.size, "--n", str(a.n), "--ratio", str(a.ratio), "--out", str(tmp)]
+        if a.thickness:
+            cmd += ["--thickness", str(a.thickness)]
+        subprocess.check_call(cmd)
+        made = [p for p in tmp.iterdir() if p.is_dir()]
+        if len(made) != 1:
+            raise SystemExit(f"make_templates wrote {len(made)} folders into {tmp}, expected 1")
+        if out.exists():
+            shutil.rmtree(out)
+        os.replace(made[0], out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+def cmd_run(a) -> int:
+    from .sim import run_deck
+
+    variables = json.loads(a.vars)
+    return run_deck(a.engine, a.deck, a.rundir, variables, a.marker, expect=a.expect, resume=not a.no_resume,
+                    dir_var=a.dir_var, resume_var=a.resume_var)
+
+
+def cmd_run_tables(a) -> int:
+    from .tables import run_tables
+
+    run_tables(a.rundir, a.case, a.size, a.seed, _cfg(a.config), a.outdir, tdir=a.tdir, pack_dir=a.pack_dir)
+    return 0
+
+
+def cmd_aggregate(a) -> int:
+    from .tables import aggregate
+
+    aggregate(a.rundirs, a.outdir)
+    return 0
+
+
+def cmd_figures(a) -> int:
+    from . import figures as F
+    from .io import read_table, read_timeseries
+
+    cfg = _cfg(a.config)
+    out = Path(a.outdir)
+    F.fig1_friction_law(cfg, out / "fig1_friction_law")
+    force = read_table(Path(a.tables) / "force.parquet")
+    hist = read_table(Path(a.tables) / "histogram.parquet")
+    F.fig4_force(force, cfg, out / "fig4_force_displacement")
+    F.fig5_energy(hist, cfg, out / "fig5_energy_paper", measure="e_paper")
+    F.fig5_energy(hist, cfg, out / "fig5_energy_friction", measure="e_friction")
+    an = cfg["analysis"]
+    seed = an["specimen_seed"]
+    case = an.get("specimen_case", "ratedep")
+    specimens = []
+    for size in ("large", "small"):
+        rundir = Path(a.shear_root) / size / f"seed{seed}" / case
+        sp = {"size": size, "seed": seed, "case": case, "rundir": None, "force": None}
+        if size in cfg["sizes"] and seed in cfg["seeds"] and case in cfg["cases"] and (rundir / "timeseries.csv").exists():
+            sp["rundir"] = rundir
+            sp["force"] = read_timeseries(rundir / "timeseries.csv")
+            geo = rundir / "geometry.json"
+            if geo.exists():
+                sp["geometry"] = json.loads(geo.read_text())
+        specimens.append(sp)
+    F.fig2_specimens(cfg, specimens, out / "fig2_specimens")
+    return 0
+
+
+def cmd_metrics(a) -> int:
+    from .io import read_table, write_json, write_table
+    from .tables import findings
+
+    cfg = _cfg(a.config)
+    runs = read_table(a.runs)
+    m = findings(runs, cfg)
+    write_json(m, a.out)
+    rows = []
+    for g in m["groups"]:
+        rows.append({"size": g["size"], "seed": g["seed"], **{f"ratio_{k}": v for k, v in g["ratios"].items()},
+                     "finding1": g["finding1"], "finding2": g["finding2"], "finding3": g["finding3"]})
+    write_table(pd.DataFrame(rows), Path(a.out).with_suffix(".csv"))
+    return 0
+
+
+def cmd_report(a) -> int:
+    from .io import read_table
+    from .report import write_report
+
+    cfg = _cfg(a.config)
+    metrics = json.loads(Path(a.metrics).read_text())
+    runs = read_table(a.runs)
+    figs = {}
+    for key, name in (("fig1", "fig1_friction_law"), ("fig2", "fig2_specimens"), ("fig4", "fig4_force_displacement"),
+                      ("fig5_paper", "fig5_energy_paper"), ("fig5_friction", "fig5_energy_friction")):
+        p = Path(a.figdir) / f"{name}.png"
+        if p.exists():
+            figs[key] = str(p)
+    write_report(metrics, runs, cfg, figs, a.md, a.html)
+    return 0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m analysis.cli", description=__doc__)
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    s = sub.add_parser("templates", help="block templates via tools/make_templates.py")
+    s.add_argument("--tool", default="tools/make_templates.py")
+    s.add_argument("--size", required=True)
+    s.add_argument("--n", type=int, required=True)
+    s.add_argument("--ratio", type=float, required=True)
+    s.add_argument("--thickness", type=float, default=0.0)
+    s.add_argument("--out", required=True)
+    s.set_defaults(func=cmd_templates)
+
+    s = sub.add_parser("run", help="run a deck restartably; write the marker on success")
+    s.add_argument("--engine", required=True)
+    s.add_argument("--deck", required=True)
+    s.add_argument("--rundir", required=True)
+    s.add_argument("--vars", required=True, help="JSON object of deck variables")
+    s.add_argument("--marker", required=True)
+    s.add_argument("--expect", nargs="*", default=[])
+    s.add_argument("--no-resume", action="store_true")
+    s.add_argument("--dir-var", default="outdir", help="deck variable that names the run folder")
+    s.add_argument("--resume-var", default="resume", help="deck variable that names the checkpoint to resume from")
+    s.set_defaults(func=cmd_run)
+
+    s = sub.add_parser("run-tables", help="per-run tidy tables and metrics")
+    for k in ("rundir", "case", "size", "config", "outdir"):
+        s.add_argument(f"--{k}", required=True)
+    s.add_argument("--seed", type=int, required=True)
+    s.add_argument("--tdir", default=None, help="template folder (info.in: block mass) for the gravity term")
+    s.add_argument("--pack-dir", default=None, help="packing folder (pack_info.csv: lid load) for the lid work")
+    s.set_defaults(func=cmd_run_tables)
+
+    s = sub.add_parser("aggregate", help="concatenate per-run tables")
+    s.add_argument("--outdir", required=True)
+    s.add_argument("rundirs", nargs="+")
+    s.set_defaults(func=cmd_aggregate)
+
+    s = sub.add_parser("figures", help="figures 1, 2, 4, 5")
+    for k in ("config", "tables", "shear_root", "outdir"):
+        s.add_argument(f"--{k.replace('_', '-')}", dest=k, required=True)
+    s.set_defaults(func=cmd_figures)
+
+    s = sub.add_parser("metrics", help="findings table")
+    for k in ("config", "runs", "out"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_metrics)
+
+    s = sub.add_parser("report", help="Markdown + HTML report")
+    for k in ("config", "metrics", "runs", "figdir", "md", "html"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_report)
+
+    a = p.parse_args(argv)
+    return int(a.func(a) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,203 @@
+"""Markdown + HTML report: the paper's three findings with numbers per size x seed, whether each
+holds, where we differ from the paper and why, and one energy-budget line per run."""
+from __future__ import annotations
+
+import html
+import math
+import os
+import re
+from pathlib import Path
+
+import pandas as pd
+
+from .config import case_style
+from .io import write_text
+
+FINDINGS = {
+    1: "Finding 1 (force magnitude): rate-dependent friction gives shear forces comparable to μ = 0.1, "
+       "well below μ = 0.4 and μ = 0.7.",
+    2: "Finding 2 (sawtooth): the rate-dependent force curve shows a sawtooth, clearest of all cases and "
+       "absent for μ = 0.1.",
+    3: "Finding 3 (two dissipation regimes): rate-dependent dissipation splits into a low-speed/high-force "
+       "and a high-speed/low-force cloud; similar for μ = 0.7, not for μ = 0.1.",
+}
+
+
+def _fmt(x, p=3) -> str:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if math.isnan(x):
+        return "n/a"
+    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
+        return f"{x:.{p}e}"
+    return f"{x:.{p}g}"
+
+
+def _verdict(v) -> str:
+    return {True: "**holds**", False: "**does not hold**", None: "**cannot be tested (case missing)**"}[v]
+
+
+def _table(header: list[str], rows: list[list]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return out + [""]
+
+
+def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dict[str, str],
+                   fig_dir_rel: str = ".") -> str:
+    cases = config["cases"]
+    lab = {c: case_style(config, c)["label"] for c in cases}
+    L = []
+    L += ["# iceshear: rate-dependent ice friction in a 2D DEM shear box", ""]
+    L += [f"Campaign: cases {', '.join(cases)}; block sizes {', '.join(config['sizes'])}; seeds "
+          f"{', '.join(map(str, config['seeds']))}. Box L = {config['box']['length']} m, target H = "
+          f"{config['box']['target_height']} m; σn = {config['loading']['sigma_n']} Pa; shear "
+          f"{config['loading']['shear_velocity']} m/s to {config['loading']['displacement']} m. "
+          f"Reproduces Lishman & Polojärvi (POAC 2015).", ""]
+    L += ["## Figures", ""]
+    for key, cap in (("fig1", "Fig. 1: friction law μ(v) and the constant cases."),
+                     ("fig2", "Fig. 2: initial and final state of a large- and a small-block specimen."),
+                     ("fig4", "Fig. 4: shear force vs displacement (paper's encoding)."),
+                     ("fig5_paper", "Fig. 5: dissipated energy over log slip rate × log tangential force, paper's measure |Ft|·v·Δt."),
+                     ("fig5_friction", "Fig. 5 (companion): same from the true frictional dissipation.")):
+        if key in figures:
+            L += [f"![{cap}]({fig_dir_rel}/{os.path.basename(figures[key])})", "", f"*{cap}*", ""]
+
+    groups = metrics.get("groups", [])
+    # ---- finding 1
+    L += ["## " + FINDINGS[1], "", f"Criterion: {metrics['criteria']['finding1']}. Mean shear force over "
+          f"{config['analysis']['force_window'][0]}–{config['analysis']['force_window'][1]} m of displacement.", ""]
+    rows = []
+    for g in groups:
+        rows.append([g["size"], g["seed"], *[_fmt(g["mean_shear_force"].get(c)) for c in cases],
+                     *[_fmt(g["ratios"][k]) for k in ("ratedep/mu0.1", "ratedep/mu0.4", "ratedep/mu0.7")],
+                     _verdict(g["finding1"])])
+    L += _table(["size", "seed", *[f"F̄ {lab[c]} [N]" for c in cases], "ratedep/μ0.1", "ratedep/μ0.4",
+                 "ratedep/μ0.7", "finding 1"], rows)
+    # ---- finding 2
+    L += ["## " + FINDINGS[2], "", f"Criterion: {metrics['criteria']['finding2']}. Sawtooth index = sum of "
+          f"force drops larger than {config['analysis']['sawtooth']['drop_threshold']:g} × mean force, divided by the "
+          "mean force, per cm of shear; HF = std of force minus its moving average "
+          f"({config['analysis']['sawtooth']['smooth_window']} m) / mean force.", ""]
+    rows = []
+    for g in groups:
+        rows.append([g["size"], g["seed"],
+                     *[f"{_fmt(g['sawtooth_index'].get(c))} ({_fmt(g['drops_per_cm'].get(c), 2)}/cm, HF {_fmt(g['hf_fluctuation'].get(c), 2)})"
+                       for c in cases],
+                     _verdict(g["finding2"]), {True: "yes", False: "no", None: "n/a"}[g["finding2_clearest"]]])
+    L += _table(["size", "seed", *[f"{lab[c]}: index (drops, HF)" for c in cases], "finding 2", "clearest of all"], rows)
+    # ---- finding 3
+    L += ["## " + FINDINGS[3], "", f"Criterion: {metrics['criteria']['finding3']}. Bimodal = two maxima "
+          f"of energy over log10 v, the smaller ≥ {config['analysis']['bimodality']['min_prominence']:g} × the larger, "
+          f"separated by a gap ≤ {config['analysis']['bimodality']['max_gap_ratio']:g} × the smaller peak. "
+          "We bin sphere–sphere contacts (pp): our blocks are rigid clumps of spheres, so a block–block "
+          "contact is one or a few sphere–sphere contacts, each carrying part of the block-pair force; "
+          "the engine does not know block pairs. Particle–wall contacts (pw) are reported separately.", ""]
+    rows = []
+    for g in groups:
+        cells = []
+        for c in cases:
+            b = g["bimodal"].get(c)
+            cells.append(("bimodal" if b else "unimodal" if b is not None else "n/a") +
+                          (f", dip {_fmt(g['dip_depth'].get(c), 2)}, below gap {_fmt(g['fraction_below_gap'].get(c), 2)}" if b else ""))
+        rows.append([g["size"], g["seed"], *cells, _verdict(g["finding3"])])
+    L += _table(["size", "seed", *[lab[c] for c in cases], "finding 3"], rows)
+    if len(runs) and "e_paper_pp_peak_logv" in runs:
+        rows = []
+        for _, r in runs.sort_values(["size", "seed", "case"]).iterrows():
+            rows.append([r["size"], r["seed"], r["case"], _fmt(r["e_paper_pp_peak_logv"], 3),
+                         _fmt(r.get("e_paper_pp_second_peak_logv"), 3), _fmt(r.get("e_paper_pp_gap_logv"), 3)])
+        L += ["Peak positions (log10 v [m/s]) of the paper's measure; the paper's clouds for rate-dependent "
+              "friction are at log10 v ≈ −4 (F ≈ 1e2 N) and −2 (F ≈ 1e1 N).", ""]
+        L += _table(["size", "seed", "case", "main peak", "second peak", "gap"], rows)
+
+    # ---- energy budget
+    L += ["## Energy budget per run (issue 6)", "",
+          "Closure error = work in − Δ stored − dissipated, as a fraction of work in; target |error| ≤ "
+          f"{config['analysis']['budget_tolerance'] * 100:g} %.", ""]
+    tol = config["analysis"]["budget_tolerance"]
+    for _, r in runs.sort_values(["size", "seed", "case"]).iterrows():
+        cf = r.get("budget_closure_fraction")
+        ok = (not pd.isna(cf)) and abs(cf) <= tol
+        L.append(f"- {r['size']} seed {r['seed']} {r['case']}: work in {_fmt(r.get('budget_work_in'))} J, "
+                 f"Δstored {_fmt(r.get('budget_delta_stored'))} J, dissipated {_fmt(r.get('budget_dissipated'))} J, "
+                 f"closure {_fmt(cf * 100 if not pd.isna(cf) else cf)} % ({'closed' if ok else 'NOT closed'}); "
+                 f"histogram vs totals (friction) {_fmt(r.get('hist_vs_totals_rel_diff'))}")
+    L.append("")
+
+    # ---- differences
+    L += ["## Where our results differ from the paper, and why that may be", ""]
+    for g in groups:
+        for k in (1, 2, 3):
+            v = g[f"finding{k}"]
+            if v is False:
+                L.append(f"- {g['size']} seed {g['seed']}: finding {k} does not hold here (numbers above).")
+            elif v is None:
+                L.append(f"- {g['size']} seed {g['seed']}: finding {k} cannot be tested (a case was not run).")
+    L += [
+        "- Blocks are rigid clumps of spheres, not polygons: corners are rounded and edges scalloped, so "
+        "interlocking and contact geometry differ from the paper's block model.",
+        "- Forces are per our out-of-plane thickness (the block's sphere diameter unless set in box.thickness); "
+        "the paper's 2D forces are per its own thickness, which it does not state, so compare ratios, not newtons.",
+        "- Fig. 5 bins sphere–sphere contacts; a block–block contact spread over several sphere pairs puts "
+        "its force into smaller per-contact bins, shifting clouds to lower log F than block-pair binning.",
+        "- The paper shows one specimen per size and two seeds; with so few realisations a finding that holds "
+        "for one seed and not the other is within the specimen-to-specimen scatter.",
+        "",
+    ]
+    return "\n".join(L)
+
+
+# ----------------------------------------------------------------------------- HTML
+def markdown_to_html(md: str, title: str = "iceshear report") -> str:
+    """Small Markdown subset: headings, tables, lists, images, emphasis, paragraphs."""
+    def inline(s: str) -> str:
+        s = html.escape(s)
+        s = re.sub(r"!\[([^\]]*)\]\(([^)]+)\)", r'<img alt="\1" src="\2" style="max-width:100%">', s)
+        s = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", s)
+        s = re.sub(r"\*([^*]+)\*", r"<i>\1</i>", s)
+        return s
+
+    out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>",
+           "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+           "td,th{border:1px solid #999;padding:3px 6px;font-size:90%}</style></head><body>"]
+    lines = md.splitlines()
+    i = 0
+    while i < len(lines):
+        ln = lines[i]
+        if ln.startswith("#"):
+            n = len(ln) - len(ln.lstrip("#"))
+            out.append(f"<h{n}>{inline(ln[n:].strip())}</h{n}>")
+        elif ln.startswith("|"):
+            rows = []
+            while i < len(lines) and lines[i].startswith("|"):
+                rows.append([c.strip() for c in lines[i].strip("|").split("|")])
+                i += 1
+            out.append("<table><tr>" + "".join(f"<th>{inline(c)}</th>" for c in rows[0]) + "</tr>")
+            for r in rows[2:]:
+                out.append("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in r) + "</tr>")
+            out.append("</table>")
+            continue
+        elif ln.startswith("- "):
+            out.append("<ul>")
+            while i < len(lines) and lines[i].startswith("- "):
+                out.append(f"<li>{inline(lines[i][2:])}</li>")
+                i += 1
+            out.append("</ul>")
+            continue
+        elif ln.strip():
+            out.append(f"<p>{inline(ln)}</p>")
+        i += 1
+    out.append("</body></html>")
+    return "\n".join(out)
+
+
+def write_report(metrics: dict, runs: pd.DataFrame, config: dict, figures: dict[str, str],
+                 md_path: str | Path, html_path: str | Path) -> None:
+    md_path = Path(md_path)
+    rel = os.path.relpath(Path(next(iter(figures.values()))).parent, md_path.parent) if figures else "."
+    md = build_markdown(metrics, runs, config, figures, rel)
+    write_text(md, md_path)
+    write_text(markdown_to_html(md), html_path)

@@ -1,0 +1,103 @@
+# iceshear campaign configuration (validated against workflow/schemas/config.schema.yaml
+# and analysis/config.py before any job starts). Units are SI unless stated.
+# Adding a friction case, a seed or a block size is an edit of this file only.
+
+# --- friction cases (ice-ice; ice-wall friction is the same, as in the paper's Table 1) ---
+friction_cases:
+  mu0.1:
+    law: constant
+    mu: 0.1                  # [-] friction coefficient
+    style: {color: red, marker: o, label: "μ = 0.1"}
+  mu0.4:
+    law: constant
+    mu: 0.4                  # [-]
+    style: {color: green, marker: s, label: "μ = 0.4"}
+  mu0.7:
+    law: constant
+    mu: 0.7                  # [-]
+    style: {color: blue, marker: D, label: "μ = 0.7"}
+  ratedep:
+    law: rate_dependent      # eq. 1 of the paper: log-linear in v between v_low and v_high
+    mu_slow: 0.7             # [-]   mu for v <= v_low
+    mu_fast: 0.1             # [-]   mu for v >= v_high
+    v_low: 1.0e-6            # [m/s]
+    v_high: 1.0e-2           # [m/s]
+    allow_mu_fast_above_slow: false   # velocity-strengthening law must be asked for explicitly
+    style: {color: black, marker: "^", label: "rate-dependent"}
+
+# --- block sizes (rectangular ice blocks built as rigid sphere clumps) ---
+block_sizes:
+  small:
+    width: 0.02              # [m] short side
+    height: 0.03             # [m] long side
+    resolution: 2            # [-] clump resolution: spheres along the block's short side (tools/make_templates.py --n)
+    ratio: 2                 # [-] sphere diameter / sphere spacing of the clump (make_templates.py --ratio)
+    dt: 5.0e-6               # [s] time step (stable dt <= 7e-6 s measured for small blocks)
+  large:
+    width: 0.04              # [m]
+    height: 0.06             # [m]
+    resolution: 2            # [-]
+    ratio: 2                 # [-]
+    dt: 8.0e-6               # [s] (stable dt <= 1e-5 s measured for large blocks)
+
+# --- what runs: the campaign is cases x sizes x seeds (names must be defined above) ---
+cases: [mu0.1, mu0.4, mu0.7, ratedep]
+sizes: [large, small]
+seeds: [1, 2]                # random seeds of the packing (initial block arrangement)
+
+# --- shear box ---
+box:
+  length: 0.6                # [m] rubble length L
+  target_height: 0.4         # [m] target rubble height H after settling
+  thickness: 0.0             # [m] out-of-plane thickness of blocks and lid; 0 = the clump's sphere diameter
+                             #     (make_templates.py default). Forces are per this thickness.
+
+# --- loading ---
+loading:
+  sigma_n: 5760.0            # [Pa] confining pressure on the lid
+  shear_velocity: 0.02       # [m/s] velocity of the upper half of the box
+  displacement: 0.06         # [m] total shear displacement (3 s at 0.02 m/s)
+
+# --- contact / material (paper's Table 1) ---
+material:
+  density: 917.0             # [kg/m^3] ice
+  normal_stiffness: 4.0e+8   # [Pa]
+  tangential_stiffness: 1.5e+8 # [Pa]
+  plastic_limit: 2.0e+8      # [Pa]
+  damping_ratio: 0.3         # [-] fraction of critical damping (normal and tangential)
+  mu_pack: 0.4               # [-] ice-ice and ice-wall friction while packing (all cases share the packing)
+  gravity: 9.81              # [m/s^2]
+
+# --- numerics ---
+numerics:
+  settle_time: 1.0           # [s] settling time of the packing under gravity + lid
+  timeseries_interval: 1.0e-3  # [s] timeseries.csv output interval (>= 1 kHz)
+  dump_interval: 0.1         # [s] sphere dump interval
+  checkpoint_interval: 0.25  # [s] restart file interval (resume point of a killed run)
+  progress_interval: 0.05    # [s] simulated time between progress lines (time, %, ETA) in the log
+  histogram_interval: 0.1    # [s] interval at which the engine rewrites histogram.csv (it also writes at the end)
+                             #     (bins: the engine's defaults of fix contact/energy)
+
+# --- analysis ---
+analysis:
+  force_window: [0.01, 0.06]   # [m] displacement window of the mean shear force (finding 1)
+  sawtooth:
+    drop_threshold: 0.05       # [-] a force drop counts if larger than this fraction of the mean force
+    smooth_window: 0.002       # [m] displacement window of the moving average for the high-pass part
+  bimodality:
+    min_prominence: 0.1        # [-] second peak must reach this fraction of the main peak
+    max_gap_ratio: 0.5         # [-] gap energy must be below this fraction of the smaller peak
+  fig5_size: large             # block size shown in Fig. 5
+  fig5_seed: 1                 # seed shown in Fig. 5
+  specimen_seed: 1             # seed shown in Fig. 2
+  specimen_case: ratedep       # friction case shown in Fig. 2
+  budget_tolerance: 0.01       # [-] |closure error| / work in that counts as closed (issue 6)
+  budget_windows: 10           # [-] number of windows for the windowed closure error
+
+# --- engine ---
+engine:
+  binary: bin/liggghts         # built/linked by `bash engine/build.sh`
+  normal_model: evp            # pair gran normal model: evp (ours) | hooke/stiffness (stock)
+  tangential_model: rate_dependent   # tangential model: rate_dependent (ours) | history (stock; constant mu only)
+  energy: true                 # define fix contact/energy (energy budget + Fig. 5 histogram; needs our engine)
+  mpi_ranks: 1                 # [-] serial runs; run several at once with --cores N

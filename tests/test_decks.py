@@ -1,0 +1,210 @@
+"""Engine/deck test tier: small-box (CI) packing + shear with inputs/pack.in and inputs/shear.in.
+
+Engine binary: $ICESHEAR_LIGGGHTS or <repo>/bin/liggghts.  Contact model: $ICESHEAR_NORMAL_MODEL /
+$ICESHEAR_TANGENTIAL_MODEL / $ICESHEAR_ENERGY (defaults: the deck defaults, our evp + rate_dependent with
+fix contact/energy).  Stock LIGGGHTS: ICESHEAR_LIGGGHTS=/usr/bin/liggghts ICESHEAR_NORMAL_MODEL=hooke/stiffness
+ICESHEAR_TANGENTIAL_MODEL=history ICESHEAR_ENERGY=0.
+
+CI box: L = 0.2 m, H = 0.13 m, small blocks (2x4 spheres), ~34 blocks; pack ~5 s, shear (3 s simulated)
+~20 s wall on one core.  The whole module takes ~1.5 min; the time-step test is marked slow.
+"""
+import csv
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LMP = os.environ.get("ICESHEAR_LIGGGHTS", os.path.join(ROOT, "bin", "liggghts"))
+CI = ["-var", "L", "0.2", "-var", "H", "0.13", "-var", "size", "small"]
+MODEL = []
+if os.environ.get("ICESHEAR_NORMAL_MODEL"):
+    MODEL += ["-var", "normal_model", os.environ["ICESHEAR_NORMAL_MODEL"]]
+if os.environ.get("ICESHEAR_TANGENTIAL_MODEL"):
+    MODEL += ["-var", "tangential_model", os.environ["ICESHEAR_TANGENTIAL_MODEL"]]
+if os.environ.get("ICESHEAR_ENERGY"):
+    MODEL += ["-var", "energy", os.environ["ICESHEAR_ENERGY"]]
+SIGMA_N = 5760.0
+
+
+def run(deck, outdir, *args, timeout=1200):
+    os.makedirs(outdir, exist_ok=True)
+    cmd = ["stdbuf", "-o0", LMP, "-in", os.path.join(ROOT, "inputs", deck), "-var", "root", ROOT,
+           "-log", os.path.join(outdir, "log." + deck)] + CI + MODEL + list(args)
+    p = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout)
+    out = p.stdout.decode(errors="replace")
+    with open(os.path.join(outdir, "stdout." + deck), "w") as f:
+        f.write(out)
+    assert p.returncode == 0 and "ERROR" not in out, out[-3000:]
+    return out
+
+
+def read_csv(path):
+    d = np.genfromtxt(path, delimiter=",", names=True)
+    return d
+
+
+def read_dump(path):
+    """LAMMPS text dump -> (columns, array)."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    i = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    cols = lines[i].split()[2:]
+    n = int(lines[3])
+    a = np.array([[float(x) for x in l.split()] for l in lines[i + 1:i + 1 + n]])
+    return cols, a
+
+
+def pack_info(d):
+    with open(os.path.join(d, "pack_info.csv")) as f:
+        return next(csv.DictReader(f))
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    base = tmp_path_factory.mktemp("decks")
+    p1, p1b, p2 = str(base / "pack1"), str(base / "pack1b"), str(base / "pack2")
+    s1 = str(base / "shear1")
+    run("pack.in", p1, "-var", "seed", "1", "-var", "pack_dir", p1)
+    run("pack.in", p1b, "-var", "seed", "1", "-var", "pack_dir", p1b)
+    run("pack.in", p2, "-var", "seed", "2", "-var", "pack_dir", p2)
+    run("shear.in", s1, "-var", "seed", "1", "-var", "pack_dir", p1, "-var", "run_dir", s1, "-var", "mu", "0.4")
+    return dict(base=str(base), p1=p1, p1b=p1b, p2=p2, s1=s1)
+
+
+def test_templates_tool(tmp_path):
+    subprocess.run(["python3", os.path.join(ROOT, "tools", "make_templates.py"), "--out", str(tmp_path),
+                    "--n", "2", "3"], check=True, stdout=subprocess.PIPE)
+    t = (tmp_path / "small_n2_r2" / "templates.in").read_text()
+    assert t.count("particletemplate/multisphere") == 12
+    assert "fflag on on off tflag off off on" in t and "use_density" in t
+    # true rectangle mass: 917 x 0.02 x 0.03 x d
+    info = (tmp_path / "small_n2_r2" / "info.in").read_text()
+    vals = {l.split()[1]: float(l.split()[3]) for l in info.splitlines() if l.startswith("variable")}
+    assert vals["blk_mass"] == pytest.approx(917 * 0.02 * 0.03 * vals["blk_t"], rel=1e-9)
+    for k in range(12):
+        a = np.loadtxt(tmp_path / "small_n2_r2" / f"rot{k:02d}.txt")
+        assert np.all(a[:, 2] == 0.0)
+        assert abs(a[:, 0].mean()) < 1e-12 and abs(a[:, 1].mean()) < 1e-12
+
+
+def test_pack_basic(work):
+    info = pack_info(work["p1"])
+    nb = int(info["nblocks"])
+    assert 25 <= nb <= 45, info
+    H = float(info["H"])
+    assert 0.10 < H < 0.16, info
+    phi = float(info["phi"])
+    assert 0.6 < phi < 0.95, info
+    # bottom reaction carries block weight + lid load (minus side-wall friction, a few %)
+    total = float(info["weight"]) + float(info["F_lid"])
+    assert abs(-float(info["bottom_fy"]) - total) / total < 0.1, info
+    cols, a = read_dump(os.path.join(work["p1"], "dump", "pack_final.dump"))
+    assert np.abs(a[:, cols.index("z")]).max() < 1e-12
+    ids = a[:, cols.index("id")]
+    nlid = int(info["nlid"])
+    assert len(ids) == int(info["nspheres"]) + nlid          # nothing lost
+
+
+def test_pack_same_seed_same_result(work):
+    c1, a1 = read_dump(os.path.join(work["p1"], "dump", "pack_final.dump"))
+    c2, a2 = read_dump(os.path.join(work["p1b"], "dump", "pack_final.dump"))
+    assert a1.shape == a2.shape
+    np.testing.assert_array_equal(a1, a2)
+
+
+def test_pack_different_seed_different_result(work):
+    c1, a1 = read_dump(os.path.join(work["p1"], "dump", "pack_initial.dump"))
+    c2, a2 = read_dump(os.path.join(work["p2"], "dump", "pack_initial.dump"))
+    ix = c1.index("x")
+    n = min(len(a1), len(a2))
+    assert np.abs(a1[:n, ix] - a2[:n, ix]).max() > 1e-3
+
+
+def test_shear_outputs_and_planarity(work):
+    d = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    for c in ["time", "displacement", "shear_force", "normal_force", "lid_y", "lid_angle", "ke",
+              "friction", "paper", "viscous", "plastic", "elastic", "wall_work"]:
+        assert c in d.dtype.names
+    # >= 1 kHz, to 3 s / 0.06 m
+    assert np.median(np.diff(d["time"])) <= 1e-3 + 1e-12
+    assert d["time"][-1] == pytest.approx(3.0, abs=1e-6)
+    assert d["displacement"][-1] == pytest.approx(0.06, abs=1e-6)
+    # planarity: sphere |z| and body wx, wy at round-off
+    assert d["max_abs_z"].max() < 1e-12
+    assert d["max_abs_wx"].max() < 1e-12 and d["max_abs_wy"].max() < 1e-12
+    cols, a = read_dump(os.path.join(work["s1"], "dump", "shear_final.dump"))
+    assert np.abs(a[:, cols.index("z")]).max() < 1e-12
+    assert np.abs(a[:, cols.index("omegax")]).max() < 1e-12
+    assert "mol" in cols
+    # no lost atoms
+    c0, a0 = read_dump(os.path.join(work["s1"], "dump", "shear_initial.dump"))
+    assert len(a0) == len(a)
+    assert os.path.exists(os.path.join(work["s1"], "restart", "ckpt.restart"))
+
+
+def test_lid_pressure(work):
+    info = pack_info(work["p1"])
+    L, t = float(info["L"]), float(info["blk_t"])
+    d = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    p = d["normal_force"] / (L * t)
+    # equilibrium (first 0.1 s: lid at rest on the consolidated pack) and during shear (whole run)
+    eq = p[d["time"] <= 0.1].mean()
+    sh = p[d["time"] > 0.1].mean()
+    assert abs(eq / SIGMA_N - 1) < 0.02, eq
+    assert abs(sh / SIGMA_N - 1) < 0.02, sh
+
+
+def test_shear_force_equals_reactions(work):
+    d = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    m = d["time"] > 0.1
+    # quasi-static: force on the upper half (walls + lid through the walls) balances the lower-wall reaction
+    diff = (d["shear_force"] - d["lower_fx"])[m].mean()
+    assert abs(diff) < 0.05 * np.abs(d["shear_force"][m]).mean() + 0.05, diff
+    assert d["shear_force"][m].mean() > 0
+
+
+def test_shear_resume(work):
+    """A run stopped after a checkpoint and restarted continues from the checkpoint."""
+    base = work["base"]
+    r = os.path.join(base, "resume")
+    args = ["-var", "seed", "1", "-var", "pack_dir", work["p1"], "-var", "run_dir", r, "-var", "mu", "0.4"]
+    run("shear.in", r, *args, "-var", "d_shear", "0.005")          # 0.25 s, one checkpoint
+    run("shear.in", r, *args, "-var", "d_shear", "0.01")           # resumes at 0.25 s -> 0.5 s
+    d = read_csv(os.path.join(r, "timeseries.csv"))
+    assert np.all(np.diff(d["time"]) > 0)
+    assert d["time"][-1] == pytest.approx(0.5, abs=1e-6)
+    ref = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    n = len(d)
+    np.testing.assert_allclose(d["time"], ref["time"][:n], atol=1e-9)
+    # before the restart: identical; after: same trajectory to within a small tolerance
+    m = d["time"] <= 0.25
+    np.testing.assert_allclose(d["shear_force"][m], ref["shear_force"][:n][m], rtol=1e-9, atol=1e-9)
+    # restart is not bit-exact in LIGGGHTS (neighbour order): the continuation stays close
+    after = d["time"] > 0.25
+    assert np.abs(d["lid_y"] - ref["lid_y"][:n]).max() < 1e-3
+    fa, fb = d["shear_force"][after].mean(), ref["shear_force"][:n][after].mean()
+    assert abs(fa - fb) < 0.1 * abs(fb) + 0.2, (fa, fb)
+
+
+@pytest.mark.slow
+def test_timestep_halving(work):
+    """Halving dt (5e-6 -> 2.5e-6 s) from the same packing.  Granular shear is chaotic: single force peaks
+    diverge after ~0.01 s whatever dt, so the test compares time-averaged force: mean shear force over the
+    first 0.5 s (d <= 0.01 m) within 5 %, over 1 s within 5 %, over the whole run (3 s) within 15 %.
+    Measured (CI box, mu 0.4, hooke/stiffness): 3.8 %, 3.4 %, 11.7 %; normal force 15.360 vs 15.360 N."""
+    h = os.path.join(work["base"], "half")
+    run("shear.in", h, "-var", "seed", "1", "-var", "pack_dir", work["p1"], "-var", "run_dir", h,
+        "-var", "mu", "0.4", "-var", "dt", "2.5e-6")
+    a = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    b = read_csv(os.path.join(h, "timeseries.csv"))
+    n = min(len(a), len(b))
+    a, b = a[:n], b[:n]
+    np.testing.assert_allclose(a["time"], b["time"], atol=1e-9)
+    for T, tol in [(0.5, 0.05), (1.0, 0.05), (3.0, 0.15)]:
+        m = a["time"] <= T + 1e-9
+        fa, fb = a["shear_force"][m].mean(), b["shear_force"][m].mean()
+        assert abs(fa - fb) / abs(fa) < tol, (T, fa, fb)
+    assert abs(b["normal_force"].mean() / a["normal_force"].mean() - 1) < 0.01

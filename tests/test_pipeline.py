@@ -1,0 +1,308 @@
+"""Pipeline tests.
+
+* fast (seconds): dry runs of the campaign and of the SLURM profile; the analysis chain
+  (run tables -> aggregate -> figures -> metrics -> report) on synthetic run folders;
+* ``@pytest.mark.engine``: the whole DAG end to end with config/ci.yaml on the real engine and
+  decks, in a copy of the work tree, checking the real outputs; and a killed shear run that
+  resumes from its checkpoint. Select with ``-m engine``; skipped if bin/liggghts is missing.
+"""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from analysis import cli  # noqa: E402
+from analysis.metrics import mean_shear_force  # noqa: E402
+
+SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+needs_snakemake = pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
+CASES = ["mu0.1", "mu0.4", "mu0.7", "ratedep"]
+FINDINGS = ["Finding 1", "Finding 2", "Finding 3"]
+
+
+def load_config(ci: bool) -> dict:
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    if ci:
+        def upd(a, b):
+            for k, v in b.items():
+                if isinstance(v, dict) and isinstance(a.get(k), dict):
+                    upd(a[k], v)
+                else:
+                    a[k] = v
+        upd(cfg, yaml.safe_load((ROOT / "config" / "ci.yaml").read_text()))
+    return cfg
+
+
+# ----------------------------------------------------------------------------- dry runs
+def dry_run(*args, cwd=ROOT):
+    return subprocess.run([str(SNAKEMAKE), "-n", *args], cwd=cwd, capture_output=True, text=True, timeout=180)
+
+
+def _decks_present():
+    return (ROOT / "inputs" / "pack.in").exists() and (ROOT / "inputs" / "shear.in").exists()
+
+
+@needs_snakemake
+@pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
+def test_dry_run_full_campaign_has_16_shear_runs():
+    p = dry_run("--cores", "2", "--forceall")
+    assert p.returncode == 0, p.stdout + p.stderr
+    counts = {ln.split()[0]: int(ln.split()[1]) for ln in p.stdout.splitlines()
+              if len(ln.split()) == 2 and ln.split()[1].isdigit()}
+    assert counts["shear"] == 16 and counts["pack"] == 4 and counts["templates"] == 2
+    assert counts["run_tables"] == 16 and counts["report"] == 1
+
+
+@needs_snakemake
+@pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
+def test_dry_run_slurm_profile():
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    p = dry_run("--profile", "profiles/slurm", "--forceall")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "shear" in p.stdout
+    prof = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
+    assert prof["executor"] == "slurm"
+    assert {"engine", "pack", "shear"} <= set(prof["set-resources"])
+
+
+# ----------------------------------------------------------------------------- synthetic chain
+def synthetic_run(rundir: Path, case: str, seed: int, rng) -> None:
+    """A run folder in the decks' format (docs/interfaces.md) with known properties:
+    forces scale with the case's friction, ratedep has a sawtooth, ratedep and mu0.7 have
+    a bimodal histogram."""
+    rundir.mkdir(parents=True)
+    n = 3001
+    t = np.linspace(0, 3, n)
+    d = 0.02 * t
+    level = {"mu0.1": 20, "mu0.4": 60, "mu0.7": 90, "ratedep": 22}[case]
+    f = level * (1 - np.exp(-d / 0.004)) + rng.normal(0, 0.2, n)
+    if case == "ratedep":
+        f += 6 * ((d / 0.004) % 1.0)
+    wall = np.cumsum(f * 0.02 * (t[1] - t[0]))
+    ke = 1e-4 * np.ones(n)
+    el = 1e-3 * (1 - np.exp(-t))
+    fric = 0.8 * (wall - el + el[0])
+    visc = 0.2 * (wall - el + el[0])
+    ts = pd.DataFrame({"time": t, "displacement": d, "shear_force": f, "normal_force": 1000.0, "lid_y": 0.42,
+                       "lid_angle": 0.0, "ke": ke, "friction": fric, "paper": fric * 1.1, "viscous": visc,
+                       "plastic": 0.0, "elastic": el, "wall_work": wall, "step": np.arange(n) * 200})
+    ts.to_csv(rundir / "timeseries.csv", index=False)
+    rows = []
+    ve = np.linspace(-8, 0, 41)
+    fe = np.linspace(-3, 3, 31)
+    peaks = [(-4, 2)] if case in ("mu0.4",) else [(-1.5, 1)]
+    if case in ("ratedep", "mu0.7"):
+        peaks = [(-4, 2), (-1.5, 1)]
+    for contact in ("pp", "pw"):
+        for i in range(40):
+            for j in range(30):
+                lv, lf = (ve[i] + ve[i + 1]) / 2, (fe[j] + fe[j + 1]) / 2
+                e = sum(np.exp(-((lv - pv) ** 2) / 0.3 - ((lf - pf) ** 2) / 0.3) for pv, pf in peaks)
+                e = e if e > 1e-6 else 0.0
+                rows.append((contact, i, j, ve[i], ve[i + 1], fe[j], fe[j + 1], e, e * 0.9))
+    h = pd.DataFrame(rows, columns=["contact", "iv", "if", "logv_lo", "logv_hi", "logf_lo", "logf_hi",
+                                    "e_paper", "e_friction"])
+    h["e_friction"] *= fric[-1] / h["e_friction"].sum()
+    h.to_csv(rundir / "histogram.csv", index=False)
+    (rundir / "dump").mkdir()
+    for step in (0, 15000):
+        xs = rng.uniform(0.01, 0.59, 20)
+        ys = rng.uniform(0.01, 0.39, 20)
+        lines = ["ITEM: TIMESTEP", str(step), "ITEM: NUMBER OF ATOMS", "20", "ITEM: BOX BOUNDS ff ff ff",
+                 "-0.1 0.8", "-0.05 1.3", "-0.05 0.05", "ITEM: ATOMS id mol type x y z radius vx vy vz"]
+        lines += [f"{k + 1} {k // 4 + 1} 1 {x} {y} 0 0.01 0 0 0" for k, (x, y) in enumerate(zip(xs, ys))]
+        (rundir / "dump" / f"shear.{step}.dump").write_text("\n".join(lines) + "\n")
+
+
+def test_analysis_chain_on_synthetic_runs(tmp_path):
+    cfg = load_config(ci=False)
+    cfg["sizes"] = ["large"]
+    cfg["seeds"] = [1]
+    rng = np.random.default_rng(1)
+    cfgjson = json.dumps(cfg)
+    dirs = []
+    for case in CASES:
+        rd = tmp_path / "shear" / "large" / "seed1" / case
+        synthetic_run(rd, case, 1, rng)
+        out = tmp_path / "tables" / "runs" / "large" / "seed1" / case
+        assert cli.main(["run-tables", "--rundir", str(rd), "--case", case, "--size", "large", "--seed", "1",
+                         "--config", json.dumps({"analysis": cfg["analysis"]}), "--outdir", str(out)]) == 0
+        dirs.append(str(out))
+    assert cli.main(["aggregate", "--outdir", str(tmp_path / "tables"), *dirs]) == 0
+    assert cli.main(["figures", "--config", cfgjson, "--tables", str(tmp_path / "tables"),
+                     "--shear-root", str(tmp_path / "shear"), "--outdir", str(tmp_path / "figures")]) == 0
+    assert cli.main(["metrics", "--config", cfgjson, "--runs", str(tmp_path / "tables" / "runs.csv"),
+                     "--out", str(tmp_path / "metrics" / "findings.json")]) == 0
+    assert cli.main(["report", "--config", cfgjson, "--metrics", str(tmp_path / "metrics" / "findings.json"),
+                     "--runs", str(tmp_path / "tables" / "runs.csv"), "--figdir", str(tmp_path / "figures"),
+                     "--md", str(tmp_path / "report" / "report.md"),
+                     "--html", str(tmp_path / "report" / "report.html")]) == 0
+    m = json.loads((tmp_path / "metrics" / "findings.json").read_text())
+    g = m["groups"][0]
+    assert g["finding1"] is True, g["ratios"]
+    assert g["finding2"] is True and g["finding2_clearest"] is True
+    assert g["finding3"] is True and g["bimodal"]["mu0.7"] is True and g["bimodal"]["mu0.1"] is False
+    runs = pd.read_csv(tmp_path / "tables" / "runs.csv")
+    assert np.allclose(runs["budget_closure_fraction"], 0.0, atol=1e-9)
+    check_figures(tmp_path / "figures", present=[("large", 1)], fig5=("large", 1))
+    check_report(tmp_path / "report", n_runs=4)
+
+
+# ----------------------------------------------------------------------------- output checks
+def check_figures(figdir: Path, present: list[tuple[str, int]], fig5: tuple[str, int]) -> None:
+    for name in ("fig1_friction_law", "fig2_specimens", "fig4_force_displacement", "fig5_energy_paper",
+                 "fig5_energy_friction"):
+        for ext in ("png", "pdf", "json"):
+            p = figdir / f"{name}.{ext}"
+            assert p.exists() and p.stat().st_size > 0, p
+    f1 = json.loads((figdir / "fig1_friction_law.json").read_text())
+    labels = [ln["label"] for ln in f1["panels"][0]["lines"]]
+    assert len(labels) == 4 and "rate-dependent" in labels
+
+    f4 = json.loads((figdir / "fig4_force_displacement.json").read_text())
+    assert len(f4["panels"]) == 4
+    assert [(p["size"], p["seed"]) for p in f4["panels"]] == [("large", 1), ("large", 2), ("small", 1), ("small", 2)]
+    enc = {"μ = 0.1": ("#ff0000", "o"), "μ = 0.4": ("#008000", "s"), "μ = 0.7": ("#0000ff", "D"),
+           "rate-dependent": ("#000000", "^")}
+    for p in f4["panels"]:
+        if (p["size"], p["seed"]) in present:
+            assert p["status"] == "ok"
+            got = {ln["label"]: (ln["color"], ln["marker"]) for ln in p["lines"]}
+            assert got == enc, got
+            assert all(ln["n_points"] > 10 for ln in p["lines"])
+        else:
+            assert p["status"] == "not run"
+
+    for measure in ("paper", "friction"):
+        f5 = json.loads((figdir / f"fig5_energy_{measure}.json").read_text())
+        assert (f5["size"], f5["seed"]) == fig5 and f5["contact"] == "pp"
+        assert len(f5["panels"]) == 4
+        for p in f5["panels"]:
+            assert p["status"] == "ok" and p["total_energy"] > 0 and p["nonempty_bins"] > 0, p
+
+    f2 = json.loads((figdir / "fig2_specimens.json").read_text())
+    assert {p["state"] for p in f2["panels"]} == {"initial", "final"}
+    sizes_ok = {p["size"] for p in f2["panels"] if p["status"] == "ok"}
+    assert sizes_ok, f2
+
+
+def check_report(repdir: Path, n_runs: int) -> None:
+    md = (repdir / "report.md").read_text()
+    html = (repdir / "report.html").read_text()
+    for f in FINDINGS:
+        assert f in md and f in html
+    assert md.count("holds**") + md.count("does not hold**") >= 3
+    assert "Energy budget per run" in md
+    assert len([ln for ln in md.splitlines() if ln.startswith("- ") and "closure" in ln]) == n_runs
+    assert "differ from the paper" in md
+
+
+# ----------------------------------------------------------------------------- real engine
+ENGINE = ROOT / "bin" / "liggghts"
+engine = pytest.mark.engine
+needs_engine = pytest.mark.skipif(not (ENGINE.exists() and os.access(ENGINE, os.X_OK)),
+                                  reason="bin/liggghts missing: build it with `bash engine/build.sh`")
+
+
+def copy_tree(dst: Path) -> Path:
+    """Copy the work tree (symlinks kept: bin/liggghts, lib point into the engine cache) and mark the
+    engine link up to date, so the test uses the engine that is built and never starts a build (which
+    would share the engine cache's work folder with any build running at the same time)."""
+    ign = shutil.ignore_patterns(".git", "results", ".venv", ".snakemake", "__pycache__", ".pytest_cache")
+    shutil.copytree(ROOT, dst, symlinks=True, ignore=ign)
+    link = dst / "bin" / "liggghts"
+    now = time.time()
+    os.utime(link, (now, now), follow_symlinks=False)
+    return dst
+
+
+@engine
+@needs_engine
+@needs_snakemake
+@pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
+def test_ci_campaign_end_to_end(tmp_path):
+    work = copy_tree(tmp_path / "repo")
+    p = subprocess.run([str(SNAKEMAKE), "--cores", "2", "--configfile", "config/ci.yaml"], cwd=work,
+                       capture_output=True, text=True, timeout=3600)
+    assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-4000:]
+    cfg = load_config(ci=True)
+    res = work / "results"
+    present = [(s, k) for s in cfg["sizes"] for k in cfg["seeds"]]
+    check_figures(res / "figures", present=present, fig5=(cfg["analysis"]["fig5_size"], cfg["analysis"]["fig5_seed"]))
+    check_report(res / "report", n_runs=len(present) * len(cfg["cases"]))
+    # metrics finite and computed from the runs themselves
+    runs = pd.read_csv(res / "tables" / "runs.csv")
+    assert len(runs) == len(present) * len(cfg["cases"])
+    d0, d1 = cfg["analysis"]["force_window"]
+    for _, r in runs.iterrows():
+        ts = pd.read_csv(res / "shear" / r["size"] / f"seed{r['seed']}" / r["case"] / "timeseries.csv")
+        assert mean_shear_force(ts["displacement"], ts["shear_force"], d0, d1) == pytest.approx(r["mean_shear_force"])
+        assert np.isfinite(r["sawtooth_index"]) and np.isfinite(r["budget_closure_fraction"])
+        assert abs(r["hist_vs_totals_rel_diff"]) < 1e-3       # histogram (b) sums to the engine's totals
+        assert ts["displacement"].max() == pytest.approx(cfg["loading"]["displacement"], rel=0.01)
+    m = json.loads((res / "metrics" / "findings.json").read_text())
+    for g in m["groups"]:
+        assert all(np.isfinite(v) for v in g["ratios"].values())
+        assert all(np.isfinite(v) for v in g["mean_shear_force"].values())
+    # complete markers only for finished runs
+    for s, k in present:
+        for c in cfg["cases"]:
+            assert (res / "shear" / s / f"seed{k}" / c / "complete.json").exists()
+
+
+@engine
+@needs_engine
+@needs_snakemake
+@pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
+def test_killed_shear_run_resumes_from_checkpoint(tmp_path):
+    work = copy_tree(tmp_path / "repo")
+    cfg = load_config(ci=True)
+    size, seed = cfg["sizes"][0], cfg["seeds"][0]
+    target = f"results/shear/{size}/seed{seed}/mu0.4/complete.json"
+    rundir = work / "results" / "shear" / size / f"seed{seed}" / "mu0.4"
+    # longer shear so the kill lands between checkpoints
+    over = work / "config" / "resume.yaml"
+    over.write_text("loading:\n  displacement: 0.02\nnumerics:\n  checkpoint_interval: 0.1\n")
+    cmd = [str(SNAKEMAKE), target, "--cores", "1", "--configfile", "config/ci.yaml", str(over)]
+    proc = subprocess.Popen(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    ckpt = rundir / "restart" / "ckpt.restart"
+    t0 = time.time()
+    while not ckpt.exists() and time.time() - t0 < 900 and proc.poll() is None:
+        time.sleep(0.5)
+    assert ckpt.exists(), "no checkpoint was written"
+    time.sleep(1.0)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (rundir / "complete.json").exists(), "a killed run must not look complete"
+    # a hard kill leaves Snakemake's lock behind: unlock, then re-run the incomplete job
+    subprocess.run(cmd + ["--unlock"], cwd=work, capture_output=True, text=True, timeout=120, check=True)
+    p = subprocess.run(cmd + ["--rerun-incomplete"], cwd=work, capture_output=True, text=True, timeout=1800)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert (rundir / "complete.json").exists()
+    logs = sorted(rundir.glob("log.liggghts.*"))
+    assert logs, "the first run's log should be kept as log.liggghts.1"
+    screen = (rundir / "screen.txt").read_text()
+    assert "resuming" in screen or "resume" in (rundir / "log.liggghts").read_text()
+    # the analysis reader drops rows that the resumed run wrote again (later rows win)
+    from analysis.io import read_timeseries
+
+    ts = read_timeseries(rundir / "timeseries.csv")
+    dt_ts = np.diff(ts["time"].to_numpy())
+    assert np.all(dt_ts > 0), "timeseries must be monotone after resume"
+    assert dt_ts.max() == pytest.approx(cfg["numerics"]["timeseries_interval"], rel=0.01), "gap in the timeseries"
+    assert ts["displacement"].max() == pytest.approx(0.02, rel=0.01)
+    # the cumulative energies continue across the restart (no reset to 0)
+    if "friction" in ts:
+        assert np.all(np.diff(ts["friction"].to_numpy()) >= -1e-12)

@@ -1,0 +1,149 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: iceshear campaign configuration
+description: >
+  Checked by snakemake.utils.validate before any job starts; analysis/config.py adds the checks a
+  schema cannot express (v_low < v_high, mu_fast <= mu_slow unless allowed, selected names defined,
+  window inside the shear displacement).
+type: object
+definitions:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonneg: {type: number, minimum: 0}
+  style:
+    type: object
+    properties:
+      color: {type: string}
+      marker: {type: string}
+      label: {type: string}
+    additionalProperties: false
+  case:
+    type: object
+    required: [law]
+    properties:
+      law: {type: string, enum: [constant, rate_dependent]}
+      mu: {$ref: "#/definitions/nonneg"}
+      mu_slow: {$ref: "#/definitions/nonneg"}
+      mu_fast: {$ref: "#/definitions/nonneg"}
+      v_low: {$ref: "#/definitions/positive"}
+      v_high: {$ref: "#/definitions/positive"}
+      allow_mu_fast_above_slow: {type: boolean, default: false}
+      style: {$ref: "#/definitions/style"}
+    additionalProperties: false
+    allOf:
+      - if: {properties: {law: {const: constant}}}
+        then: {required: [mu]}
+      - if: {properties: {law: {const: rate_dependent}}}
+        then: {required: [mu_slow, mu_fast, v_low, v_high]}
+  size:
+    type: object
+    required: [width, height, resolution, ratio, dt]
+    properties:
+      width: {$ref: "#/definitions/positive"}
+      height: {$ref: "#/definitions/positive"}
+      resolution: {type: integer, minimum: 1, maximum: 50}
+      ratio: {type: number, minimum: 1, maximum: 4}
+      dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
+    additionalProperties: false
+  name_list:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string, pattern: "^[A-Za-z0-9_.+-]+$"}
+properties:
+  friction_cases:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_.+-]+$"}
+    additionalProperties: {$ref: "#/definitions/case"}
+  block_sizes:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+    additionalProperties: {$ref: "#/definitions/size"}
+  cases: {$ref: "#/definitions/name_list"}
+  sizes: {$ref: "#/definitions/name_list"}
+  seeds:
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 1}
+  box:
+    type: object
+    required: [length, target_height, thickness]
+    properties:
+      length: {$ref: "#/definitions/positive"}
+      target_height: {$ref: "#/definitions/positive"}
+      thickness: {$ref: "#/definitions/nonneg"}
+    additionalProperties: false
+  loading:
+    type: object
+    required: [sigma_n, shear_velocity, displacement]
+    properties:
+      sigma_n: {$ref: "#/definitions/nonneg"}
+      shear_velocity: {$ref: "#/definitions/positive"}
+      displacement: {$ref: "#/definitions/positive"}
+    additionalProperties: false
+  material:
+    type: object
+    required: [density, normal_stiffness, tangential_stiffness, plastic_limit, damping_ratio, gravity, mu_pack]
+    properties:
+      density: {$ref: "#/definitions/positive"}
+      normal_stiffness: {$ref: "#/definitions/positive"}
+      tangential_stiffness: {$ref: "#/definitions/positive"}
+      plastic_limit: {$ref: "#/definitions/positive"}
+      damping_ratio: {type: number, minimum: 0, maximum: 1}
+      gravity: {$ref: "#/definitions/nonneg"}
+      mu_pack: {$ref: "#/definitions/nonneg"}
+    additionalProperties: false
+  numerics:
+    type: object
+    required: [settle_time, timeseries_interval, dump_interval, checkpoint_interval, progress_interval, histogram_interval]
+    properties:
+      settle_time: {$ref: "#/definitions/nonneg"}
+      timeseries_interval: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
+      dump_interval: {$ref: "#/definitions/positive"}
+      checkpoint_interval: {$ref: "#/definitions/positive"}
+      progress_interval: {$ref: "#/definitions/positive"}
+      histogram_interval: {$ref: "#/definitions/positive"}
+    additionalProperties: false
+  analysis:
+    type: object
+    required: [force_window, sawtooth, bimodality, fig5_size, fig5_seed, specimen_seed, budget_tolerance, budget_windows]
+    properties:
+      force_window:
+        type: array
+        items: {$ref: "#/definitions/nonneg"}
+        minItems: 2
+        maxItems: 2
+      sawtooth:
+        type: object
+        required: [drop_threshold, smooth_window]
+        properties:
+          drop_threshold: {type: number, exclusiveMinimum: 0, maximum: 1}
+          smooth_window: {$ref: "#/definitions/positive"}
+        additionalProperties: false
+      bimodality:
+        type: object
+        required: [min_prominence, max_gap_ratio]
+        properties:
+          min_prominence: {type: number, exclusiveMinimum: 0, maximum: 1}
+          max_gap_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+        additionalProperties: false
+      fig5_size: {type: string}
+      fig5_seed: {type: integer, minimum: 1}
+      specimen_seed: {type: integer, minimum: 1}
+      specimen_case: {type: string}
+      budget_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+      budget_windows: {type: integer, minimum: 1}
+    additionalProperties: false
+  engine:
+    type: object
+    required: [binary, mpi_ranks, normal_model, tangential_model, energy]
+    properties:
+      binary: {type: string}
+      normal_model: {type: string, enum: [evp, hooke/stiffness, hertz/stiffness]}
+      tangential_model: {type: string, enum: [rate_dependent, history]}
+      energy: {type: boolean}
+      mpi_ranks: {type: integer, minimum: 1}
+    additionalProperties: false
+required: [friction_cases, block_sizes, cases, sizes, seeds, box, loading, material, numerics, analysis, engine]
+additionalProperties: false

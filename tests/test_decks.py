@@ -191,10 +191,16 @@ def test_shear_resume(work):
 
 @pytest.mark.slow
 def test_timestep_halving(work):
-    """Halving dt (5e-6 -> 2.5e-6 s) from the same packing.  Granular shear is chaotic: single force peaks
-    diverge after ~0.01 s whatever dt, so the test compares time-averaged force: mean shear force over the
-    first 0.5 s (d <= 0.01 m) within 5 %, over 1 s within 5 %, over the whole run (3 s) within 15 %.
-    Measured (CI box, mu 0.4, hooke/stiffness): 3.8 %, 3.4 %, 11.7 %; normal force 15.360 vs 15.360 N."""
+    """Halving dt (5e-6 -> 2.5e-6 s) from the same packing changes the force curve by less than
+    granular chaos does by itself.
+
+    While the response is deterministic (first 10 ms, before contacts rearrange) the curves must agree
+    point by point: rms difference < 3 % of the mean force (measured, CI box, evp + rate_dependent,
+    mu 0.4: 0.09 % over 5 ms, 1.3 % over 10 ms). Later single force peaks diverge whatever dt: a
+    relative dt perturbation of 1e-4 (same packing) already moves the mean shear force by 5.4 % over
+    0.5 s, 3.6 % over 1 s and 16 % over 3 s, and halving dt moved it by 6.2 %, 7.1 % and 21 %. The
+    means must therefore agree within 10 % (0.5 s, 1 s) and 30 % (3 s): bounds set by that chaotic
+    scatter, not by integration error. The lid load must agree within 1 % (measured 0.001 %)."""
     h = os.path.join(work["base"], "half")
     run("shear.in", h, "-var", "seed", "1", "-var", "pack_dir", work["p1"], "-var", "run_dir", h,
         "-var", "mu", "0.4", "-var", "dt", "2.5e-6")
@@ -203,8 +209,35 @@ def test_timestep_halving(work):
     n = min(len(a), len(b))
     a, b = a[:n], b[:n]
     np.testing.assert_allclose(a["time"], b["time"], atol=1e-9)
-    for T, tol in [(0.5, 0.05), (1.0, 0.05), (3.0, 0.15)]:
+    early = a["time"] <= 0.01 + 1e-9
+    rms = np.sqrt(np.mean((a["shear_force"][early] - b["shear_force"][early]) ** 2))
+    assert rms < 0.03 * np.mean(np.abs(a["shear_force"][early])), rms
+    for T, tol in [(0.5, 0.10), (1.0, 0.10), (3.0, 0.30)]:
         m = a["time"] <= T + 1e-9
         fa, fb = a["shear_force"][m].mean(), b["shear_force"][m].mean()
         assert abs(fa - fb) / abs(fa) < tol, (T, fa, fb)
     assert abs(b["normal_force"].mean() / a["normal_force"].mean() - 1) < 0.01
+
+
+def test_energy_budget_closes(work):
+    """Issue 6 on the CI deck (mu 0.4, 3 s): work in = wall work (engine tally, sum F.v_wall dt) + lid
+    work (-F_lid d lid_y: the lid is loaded by a constant F_lid = sigma_n L t including its own
+    weight; a uniform force per lid sphere has no moment) - d PE of the blocks (pe column, bodies at
+    their centroid). Stored = body KE + spring energy; dissipated = friction + viscous + plastic, all
+    engine running totals. Closure |W - dS - D| <= 1 % of W over the run (target of the issue)."""
+    ts = read_csv(os.path.join(work["s1"], "timeseries.csv"))
+    F_lid = float(pack_info(work["p1"])["F_lid"])
+    w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
+    stored = ts["ke"] + ts["elastic"]
+    diss = ts["friction"] + ts["viscous"] + ts["plastic"]
+    closure = w - (stored - stored[0]) - (diss - diss[0])
+    assert w[-1] > 0 and ts["wall_work"][-1] > 0
+    for col in ("friction", "viscous", "plastic", "paper", "elastic", "ke"):
+        assert np.all(ts[col] >= 0), col
+        if col in ("friction", "viscous", "plastic", "paper"):
+            assert np.all(np.diff(ts[col]) >= -1e-12 * ts[col][-1]), f"{col} must not decrease"
+    assert abs(closure[-1]) <= 0.01 * w[-1], (closure[-1], w[-1])
+    # frictional dissipation of the totals == sum over the true-dissipation histogram (pp + pw), 0.1 %
+    hist = np.genfromtxt(os.path.join(work["s1"], "histogram.csv"), delimiter=",", names=True,
+                         dtype=None, encoding=None)
+    assert hist["e_friction"].sum() == pytest.approx(ts["friction"][-1], rel=1e-3)

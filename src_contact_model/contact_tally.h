@@ -59,12 +59,13 @@ struct ContactTally
     double n_sliding;
     double n_plastic;
 
-    // histograms over (log10 v, log10 |Ft|): [kind][measure] with measure 0 = paper, 1 = friction
+    // histograms over (log10 v, log10 |Ft|) per kind; the two measures of a bin are adjacent
+    // (index 2*bin + 0 = paper, 2*bin + 1 = friction) so one binning touches one cache line
     bool hist_on;
     int nv, nf;                 // interior bins; arrays hold (nv+2)*(nf+2) with under/overflow
     double lv0, lv1, lf0, lf1;  // log10 ranges
     double inv_dlv, inv_dlf;
-    std::vector<double> hist[2][2];
+    std::vector<double> hist[2];
 
     ContactTally() : hist_on(false), nv(0), nf(0), lv0(0), lv1(0), lf0(0), lf1(0), inv_dlv(0), inv_dlf(0)
     { reset(); }
@@ -74,7 +75,8 @@ struct ContactTally
         for (int k = 0; k < 2; k++)
         {
             friction[k] = paper[k] = viscous[k] = plastic[k] = 0.0;
-            for (int m = 0; m < 2; m++) std::fill(hist[k][m].begin(), hist[k][m].end(), 0.0);
+            std::fill(hist[k].begin(), hist[k].end(), 0.0);
+            queue[k].clear();
         }
         wall_work = plastic_events = slip_events = contact_steps = 0.0;
         begin_step();
@@ -94,9 +96,11 @@ struct ContactTally
         inv_dlv = nv / (lv1 - lv0);
         inv_dlf = nf / (lf1 - lf0);
         for (int k = 0; k < 2; k++)
-            for (int m = 0; m < 2; m++) hist[k][m].assign((size_t)(nv+2)*(nf+2), 0.0);
+            hist[k].assign(2*nbins(), 0.0);
         hist_on = true;
     }
+
+    size_t nbins() const { return (size_t)(nv+2)*(nf+2); }
 
     // bin index with 0 = underflow, n+1 = overflow
     static inline int bin_of(double x, double lo, double inv_d, int n)
@@ -108,14 +112,36 @@ struct ContactTally
         return 1 + (int)u;
     }
 
+    // Contacts are queued in the force loop and binned in flush() (end of every step, and before
+    // any output): the force loop only appends, and the binning loop, free of the contact
+    // computation's dependencies, runs several contacts' logs and scatter-adds in parallel.
+    struct Event { double v, ft, e_paper, e_friction; };
+    std::vector<Event> queue[2];
+
     inline void bin(int kind, double v, double ft, double e_paper, double e_friction)
     {
         if (!hist_on || (e_paper == 0.0 && e_friction == 0.0)) return;
-        const int iv = bin_of(v, lv0, inv_dlv, nv);
-        const int jf = bin_of(ft, lf0, inv_dlf, nf);
-        const size_t idx = (size_t)iv*(nf+2) + jf;
-        hist[kind][0][idx] += e_paper;
-        hist[kind][1][idx] += e_friction;
+        Event ev = { v, ft, e_paper, e_friction };
+        queue[kind].push_back(ev);
+    }
+
+    void flush()
+    {
+        for (int kind = 0; kind < 2; kind++)
+        {
+            const size_t n = queue[kind].size();
+            const Event * const q = n ? &queue[kind][0] : 0;
+            double * const h = hist[kind].empty() ? 0 : &hist[kind][0];
+            for (size_t k = 0; k < n; k++)
+            {
+                const int iv = bin_of(q[k].v, lv0, inv_dlv, nv);
+                const int jf = bin_of(q[k].ft, lf0, inv_dlf, nf);
+                double * const b = h + 2*((size_t)iv*(nf+2) + jf);
+                b[0] += q[k].e_paper;
+                b[1] += q[k].e_friction;
+            }
+            queue[kind].clear();
+        }
     }
 
     // the tally of one LAMMPS instance (created on first use)

@@ -20,14 +20,14 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 enum { NSCALAR = 16 };
-static const int RESTART_VERSION = 1;
+static const int RESTART_VERSION = 2;   // 2: measures of a bin interleaved
 
 FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
   Fix(lmp, narg, arg),
   tally(Iceshear::ContactTally::of(lmp)),
   every(0), path("contact_energy_histogram.csv"),
   vmin(1e-9), vmax(1.0), fmin(1e-3), fmax(1e4), nv(90), nf(70),
-  last_reduced_step(-1), reduced(NSCALAR, 0.0)
+  reduced(NSCALAR, 0.0)
 {
   int iarg = 3;
   while (iarg < narg) {
@@ -75,6 +75,7 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
 
 FixContactEnergy::~FixContactEnergy()
 {
+  tally.flush();
   tally.hist_on = false;
 }
 
@@ -99,6 +100,7 @@ void FixContactEnergy::pre_force(int) { tally.begin_step(); }
 
 void FixContactEnergy::end_of_step()
 {
+  tally.flush();
   if (every > 0 && update->ntimestep % every == 0) write_histogram();
 }
 
@@ -109,7 +111,6 @@ void FixContactEnergy::post_run()
 
 void FixContactEnergy::reduce_scalars()
 {
-  if (last_reduced_step == update->ntimestep && update->ntimestep > 0) return;
   double local[NSCALAR] = {
     tally.friction[0], tally.friction[1], tally.paper[0], tally.paper[1],
     tally.viscous[0] + tally.viscous[1], tally.plastic[0] + tally.plastic[1],
@@ -117,13 +118,10 @@ void FixContactEnergy::reduce_scalars()
     tally.wall_work, tally.n_contacts[0], tally.n_contacts[1], tally.n_sliding, tally.n_plastic,
     tally.slip_events, tally.plastic_events, tally.contact_steps };
   MPI_Allreduce(local, &reduced[0], NSCALAR, MPI_DOUBLE, MPI_SUM, world);
-  last_reduced_step = update->ntimestep;
 }
 
 double FixContactEnergy::compute_vector(int i)
 {
-  // thermo may ask for several entries in one step: reduce once per step
-  last_reduced_step = -1;
   reduce_scalars();
   return reduced[i];
 }
@@ -138,13 +136,13 @@ static double edge(double lo, double hi, int n, int k)
 
 void FixContactEnergy::write_histogram()
 {
+  tally.flush();
   const size_t nbin = (size_t)(nv+2)*(nf+2);
-  std::vector<double> sum[2][2];
-  for (int k = 0; k < 2; k++)
-    for (int m = 0; m < 2; m++) {
-      sum[k][m].assign(nbin, 0.0);
-      MPI_Reduce(&tally.hist[k][m][0], &sum[k][m][0], (int)nbin, MPI_DOUBLE, MPI_SUM, 0, world);
-    }
+  std::vector<double> sum[2];
+  for (int k = 0; k < 2; k++) {
+    sum[k].assign(2*nbin, 0.0);
+    MPI_Reduce(&tally.hist[k][0], &sum[k][0], (int)(2*nbin), MPI_DOUBLE, MPI_SUM, 0, world);
+  }
   if (comm->me != 0) return;
 
   const std::string tmp = path + ".tmp";
@@ -164,7 +162,7 @@ void FixContactEnergy::write_histogram()
         // iv = 0 is underflow (-inf, lv0), iv = nv+1 overflow (lv1, inf)
         fprintf(fp, "%s,%d,%d,%.6g,%.6g,%.6g,%.6g,%.10e,%.10e\n", names[k], iv, jf,
                 edge(lv0, lv1, nv, iv-1), edge(lv0, lv1, nv, iv) , edge(lf0, lf1, nf, jf-1), edge(lf0, lf1, nf, jf),
-                sum[k][0][idx], sum[k][1][idx]);
+                sum[k][2*idx], sum[k][2*idx+1]);
       }
   fclose(fp);
   if (rename(tmp.c_str(), path.c_str()) != 0)
@@ -175,6 +173,7 @@ void FixContactEnergy::write_histogram()
 
 void FixContactEnergy::write_restart(FILE *fp)
 {
+  tally.flush();
   const size_t nbin = (size_t)(nv+2)*(nf+2);
   std::vector<double> buf;
   buf.push_back(RESTART_VERSION);
@@ -189,12 +188,11 @@ void FixContactEnergy::write_restart(FILE *fp)
   MPI_Allreduce(&cs, &cs_g, 1, MPI_DOUBLE, MPI_SUM, world);
   for (int i = 0; i < 11; i++) buf.push_back(glob[i]);
   buf.push_back(cs_g);
-  for (int k = 0; k < 2; k++)
-    for (int m = 0; m < 2; m++) {
-      std::vector<double> s(nbin, 0.0);
-      MPI_Allreduce(&tally.hist[k][m][0], &s[0], (int)nbin, MPI_DOUBLE, MPI_SUM, world);
-      buf.insert(buf.end(), s.begin(), s.end());
-    }
+  for (int k = 0; k < 2; k++) {
+    std::vector<double> s(2*nbin, 0.0);
+    MPI_Allreduce(&tally.hist[k][0], &s[0], (int)(2*nbin), MPI_DOUBLE, MPI_SUM, world);
+    buf.insert(buf.end(), s.begin(), s.end());
+  }
   if (comm->me == 0) {
     int size = (int)(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -226,7 +224,6 @@ void FixContactEnergy::restart(char *raw)
   tally.contact_steps = me0 ? s[11] : 0;
   const size_t nbin = (size_t)(nv+2)*(nf+2);
   double *h = s + 12;
-  for (int k = 0; k < 2; k++)
-    for (int m = 0; m < 2; m++, h += nbin)
-      for (size_t i = 0; i < nbin; i++) tally.hist[k][m][i] = me0 ? h[i] : 0.0;
+  for (int k = 0; k < 2; k++, h += 2*nbin)
+    for (size_t i = 0; i < 2*nbin; i++) tally.hist[k][i] = me0 ? h[i] : 0.0;
 }

@@ -51,7 +51,6 @@ class FixContactEnergy : public Fix {
   std::string path;
   double vmin, vmax, fmin, fmax;
   int nv, nf;
-  double last_reduced_step;
   std::vector<double> reduced;   // MPI-summed copy of the scalars
 
   void reduce_scalars();

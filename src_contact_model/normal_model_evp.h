@@ -35,6 +35,7 @@ NORMAL_MODEL(EVP,evp,20)
 #include "force.h"
 #include "error.h"
 #include <cmath>
+#include <vector>
 
 namespace LIGGGHTS {
 namespace ContactModels
@@ -59,7 +60,7 @@ namespace ContactModels
   public:
     NormalModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase * c) :
       NormalModelBase(lmp, hsetup, c),
-      E_n(NULL), E_t(NULL), sigma_p(NULL), zeta(NULL), thickness(0.0),
+      ntypes(0), E_n(NULL), E_t(NULL), sigma_p(NULL), zeta(NULL), thickness(0.0),
       tangential_damping(true),
       tally(Iceshear::ContactTally::of(lmp)),
       kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
@@ -90,25 +91,45 @@ namespace ContactModels
       registry.connect("outOfPlaneThickness", thickness, "model evp");
       if (force->cg_active())
         error->cg(FLERR, "model evp");
+
+      // constants of each type pair, so the force loop needs one sqrt (of meff) and no division
+      ntypes = registry.max_type();
+      pairs.assign((ntypes+1)*(ntypes+1), PairConstants());
+      for (int i = 1; i <= ntypes; i++)
+        for (int j = 1; j <= ntypes; j++)
+        {
+          PairConstants & c = pairs[i*(ntypes+1)+j];
+          c.kn = E_n[i][j] * thickness;
+          c.kt = E_t[i][j] * thickness;
+          c.sqrt_kn = sqrt(c.kn);
+          c.sqrt_kt = sqrt(c.kt);
+          c.half_inv_kn = 0.5 / c.kn;
+          c.fp_per_chord = sigma_p[i][j] * thickness;
+          c.two_zeta = 2.0 * zeta[i][j];
+        }
     }
 
     inline double stressStrainExponent() { return 1.; }
 
-    // chord of the overlap lens in the plane of motion [m]
-    static inline double chord(const SurfacesIntersectData & sidata)
+    // (chord of the overlap lens in the plane of motion)^2 times den^2; returns den^2 in den2.
+    // Pair: c^2 = 4 (r_i^2 - a^2), a = (d^2 + r_i^2 - r_j^2) / (2d), d = centre distance, so
+    // c^2 d^2 = 4 d^2 r_i^2 - (d^2 + r_i^2 - r_j^2)^2: no division or sqrt in the force loop.
+    // Wall: c^2 = 4 delta (2 r - delta).
+    static inline double chord_sq_scaled(const SurfacesIntersectData & sidata, double & den2)
     {
       const double ri = sidata.radi;
       const double dn = sidata.deltan;
       if (sidata.is_wall)
       {
-        const double h2 = dn * (2.0*ri - dn);
-        return h2 > 0.0 ? 2.0*sqrt(h2) : 0.0;
+        den2 = 1.0;
+        return 4.0 * dn * (2.0*ri - dn);
       }
       const double rj = sidata.radj;
-      const double d = ri + rj - dn;                      // centre distance
-      const double a = (d*d + ri*ri - rj*rj) / (2.0*d);   // centre i to chord
-      const double h2 = ri*ri - a*a;
-      return h2 > 0.0 ? 2.0*sqrt(h2) : 0.0;
+      const double d = ri + rj - dn;
+      const double d2 = d*d;
+      const double s = d2 + ri*ri - rj*rj;
+      den2 = d2;
+      return 4.0*d2*ri*ri - s*s;
     }
 
     inline void surfacesIntersect(SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
@@ -120,24 +141,33 @@ namespace ContactModels
       const int jtype = sidata.jtype;
       const double meff = sidata.meff;
 
-      const double kn = E_n[itype][jtype] * thickness;
-      const double kt = E_t[itype][jtype] * thickness;
-      const double z = zeta[itype][jtype];
-      const double gamman = 2.0 * z * sqrt(meff * kn);
-      const double gammat = tangential_damping ? 2.0 * z * sqrt(meff * kt) : 0.0;
+      const PairConstants & c = pairs[itype*(ntypes+1)+jtype];
+      const double kn = c.kn;
+      const double kt = c.kt;
+      const double sqrt_meff = sqrt(meff);
+      const double gamman = c.two_zeta * sqrt_meff * c.sqrt_kn;
+      const double gammat = tangential_damping ? c.two_zeta * sqrt_meff * c.sqrt_kt : 0.0;
 
       double * const delta_p = &sidata.contact_history[plastic_offset];
       const double deltan = sidata.deltan;
 
-      // elastic trial force and plastic cap
+      // elastic trial force and plastic cap Fp = sigma_p t chord (compared squared: the sqrt
+      // is taken only when the cap is reached, which Table 1's values never do)
       const double Fe_trial = kn * (deltan - *delta_p);
-      const double Fp = sigma_p[itype][jtype] * thickness * chord(sidata);
       double Fe = Fe_trial;
+      double Fp = 0.0;
       bool yielding = false;
-      if (Fe_trial > Fp)
+      if (Fe_trial > 0.0)
       {
-        Fe = Fp;
-        yielding = true;
+        double den2;
+        const double c2 = chord_sq_scaled(sidata, den2);
+        const double fpc = c.fp_per_chord;
+        if (Fe_trial*Fe_trial*den2 > fpc*fpc*c2)
+        {
+          Fp = c2 > 0.0 ? fpc * sqrt(c2 / den2) : 0.0;
+          Fe = Fp;
+          yielding = true;
+        }
       }
       if (Fe < 0.0) Fe = 0.0;   // lens smaller than the permanent dent: spring not loaded
 
@@ -146,31 +176,27 @@ namespace ContactModels
       if (Fn < 0.0) Fn = 0.0;   // compressive only
       const double Fd_eff = Fn - Fe;
 
+      const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
+      const double wa = sidata.is_wall ? w * sidata.area_ratio : w;
       if (update_history)
       {
-        const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
-        const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
         if (yielding)
         {
           // mean force of the step times the plastic increment (Fe_trial - Fp)/kn:
           // trapezoidal work, as for the tangential slip
           const double Fe_old = delta_p[1];
-          tally.plastic[kind] += w * area * 0.5 * (Fe_old + Fp) * (Fe_trial - Fp) / kn;
+          tally.plastic[kind] += wa * (Fe_old + Fp) * (Fe_trial - Fp) * c.half_inv_kn;
           *delta_p = deltan - Fp / kn;
           tally.plastic_events += w;
           tally.n_plastic += w;
         }
         // trapezoidal work of the dashpot over this step's overlap increment -vn dt
-        tally.viscous[kind] += -w * area * 0.5 * (delta_p[2] + Fd_eff) * sidata.vn * update->dt;
+        tally.viscous[kind] += -wa * 0.5 * (delta_p[2] + Fd_eff) * sidata.vn * update->dt;
         delta_p[1] = Fe;
         delta_p[2] = Fd_eff;
       }
-      {
-        const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
-        const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-        tally.elastic_n[kind] += w * area * 0.5 * Fe * Fe / kn;
-        tally.n_contacts[kind] += w;
-      }
+      tally.elastic_n[kind] += wa * Fe * Fe * c.half_inv_kn;
+      tally.n_contacts[kind] += w;
 
       sidata.Fn = Fn;
       sidata.kn = kn;
@@ -213,6 +239,13 @@ namespace ContactModels
     void endPass(SurfacesIntersectData&, ForceData&, ForceData&){}
 
   protected:
+    struct PairConstants
+    {
+      double kn, kt, sqrt_kn, sqrt_kt, half_inv_kn, fp_per_chord, two_zeta;
+      PairConstants() : kn(0), kt(0), sqrt_kn(0), sqrt_kt(0), half_inv_kn(0), fp_per_chord(0), two_zeta(0) {}
+    };
+    std::vector<PairConstants> pairs;
+    int ntypes;
     double ** E_n;
     double ** E_t;
     double ** sigma_p;

@@ -130,8 +130,8 @@ namespace ContactModels
         double * const shear = &sidata.contact_history[history_offset];
         const bool update_history = sidata.computeflag && sidata.shearupdate;
         const double dt = update->dt;
-        // spring length before this step's increment: its force is the start-of-step force
-        const double shrmag_old = sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
+        // spring length^2 before this step's increment: its force is the start-of-step force
+        const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
 
         if (update_history) {
           shear[0] += sidata.vtr1 * dt;
@@ -174,7 +174,7 @@ namespace ContactModels
                 // work of the mean force over this step, (|Ft_old| + |Ft|)/2, along the
                 // slipped displacement (|Ft_trial| - |Ft|)/kt: consistent with the
                 // trapezoidal work of velocity Verlet, so the energy books close
-                e_friction = 0.5 * (kt * shrmag_old + Ft_friction) * (Ft_shear - Ft_friction) / kt;
+                e_friction = 0.5 * (kt * sqrt(shrmag_old_sq) + Ft_friction) * (Ft_shear - Ft_friction) / kt;
             }
             Ft_spring = Ft_friction;
             sliding = true;
@@ -200,13 +200,14 @@ namespace ContactModels
             tally.elastic_t[kind] += wa * 0.5 * Ft_spring * Ft_spring / kt;
             if (update_history)
             {
+                // |Ft| is the Coulomb limit when sliding (no dashpot then)
+                const double Ftmag = sliding ? Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
                 double * const damp_old = &sidata.contact_history[damp_offset];
                 // trapezoidal work of the dashpot over the displacement vtr dt
                 const double e_viscous = -0.5 * ((damp_old[0] + Fdamp[0]) * sidata.vtr1 +
                                                  (damp_old[1] + Fdamp[1]) * sidata.vtr2 +
                                                  (damp_old[2] + Fdamp[2]) * sidata.vtr3) * dt;
                 damp_old[0] = Fdamp[0]; damp_old[1] = Fdamp[1]; damp_old[2] = Fdamp[2];
-                const double Ftmag = sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
                 const double e_paper = Ftmag * vrel * dt;
                 tally.friction[kind] += wa * e_friction;
                 tally.paper[kind] += wa * e_paper;

@@ -110,8 +110,19 @@ def test_histogram_totals_on_steady_sliding(liggghts, tmp_path):
     assert len(in_bin) == 1
     assert in_bin.e_friction.iloc[0] == pytest.approx(pw.e_friction.sum(), rel=1e-12)
     assert in_bin.e_paper.iloc[0] >= slide["ce[4]"][-1] - slide["ce[4]"][0]
-    # under/overflow rows exist, so out-of-range contacts are counted, not dropped
-    assert np.isneginf(pw.logv_lo).any() and np.isposinf(pw.logf_hi).any()
+
+
+def test_histogram_counts_out_of_range_contacts(liggghts, tmp_path):
+    # slip-rate bins 1e-3..1 m/s: a contact sliding at 2e-4 m/s lands in the underflow bin
+    log = run_deck(DECKS / "slide_wall.in", tmp_path, {"v": 2e-4, "vmin": 1e-3, "vmax": 1, "nv": 30})
+    last = thermo_blocks(log)[-1]
+    hist = pd.read_csv(tmp_path / "slide_hist.csv")
+    under = hist[np.isneginf(hist.logv_lo)]
+    assert (under.iv == 0).all() and len(under) >= 1
+    assert under.e_friction.sum() == pytest.approx(last["ce[2]"][-1], rel=1e-9)
+    assert hist.e_paper.sum() == pytest.approx(last["ce[4]"][-1], rel=1e-9)
+    # every bin is written, empty ones as 0: (NV+2) x (NF+2) rows per contact kind
+    assert len(hist) == 2 * (30 + 2) * (70 + 2)
 
 
 # ---------------------------------------------------------------------------------------

@@ -143,7 +143,7 @@ cmake -S "$TREE/src" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DCMAKE_DISABLE_FIND_PACKAGE_VTK=ON \
   -DCMAKE_DISABLE_FIND_PACKAGE_JPEG=ON "${LAUNCH[@]}" \
   -DCMAKE_INSTALL_PREFIX="$PREFIX" > "$WORK/cmake.log" 2>&1 || { tail -30 "$WORK/cmake.log"; die "cmake failed (log: $WORK/cmake.log)"; }
-log "compile with $JOBS jobs (cold: ~16 min on 2 cores; log: $WORK/make.log)"
+log "compile with $JOBS jobs (cold: ~4 min on 2 cores here; log: $WORK/make.log)"
 start=$(date +%s)
 if ! make -C "$BUILD" -j"$JOBS" > "$WORK/make.log" 2>&1; then
   grep -E "error|Error" "$WORK/make.log" | head -30

@@ -72,10 +72,10 @@ SCRIPT = textwrap.dedent("""
 """)
 
 
-def test_run_tiny_deck_in_process_and_read_back():
+def test_run_tiny_deck_in_process_and_read_back(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(REPO / "engine" / "python"))
     out = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True,
-                         errors="replace", cwd=REPO, timeout=300, env=env)
+                         errors="replace", cwd=tmp_path, timeout=300, env=env)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     line = [ln for ln in out.stdout.splitlines() if ln.startswith("RESULT")][-1]
     steps, ke0, ke1, viscous, y = map(float, line.split()[1:])
@@ -88,6 +88,8 @@ def test_run_tiny_deck_in_process_and_read_back():
     assert 0.0049 < y < 0.00501
     # progress lines came from the driver
     assert "[consolidate]" in out.stdout
+    # fix contact/energy wrote its histogram at the end of each run, into the working directory
+    assert (tmp_path / "contact_energy_histogram.csv").exists()
 
 
 def test_missing_library_is_a_clear_error(tmp_path):

@@ -111,6 +111,14 @@ def semantic_errors(config: dict) -> list[str]:
     return out
 
 
+def merge_configs(base: dict, override: dict) -> dict:
+    """``override`` over ``base`` as Snakemake merges --configfile: dicts key by key, the rest replaced."""
+    out = dict(base)
+    for k, v in override.items():
+        out[k] = merge_configs(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
 def check_config(config: dict, schema: dict | None = None) -> None:
     """Raise ConfigError naming every bad key (schema first, then semantic checks)."""
     errs = schema_errors(config, schema)

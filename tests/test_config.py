@@ -11,7 +11,7 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from analysis.config import ConfigError, check_config, semantic_errors  # noqa: E402
+from analysis.config import ConfigError, check_config, merge_configs, semantic_errors  # noqa: E402
 
 
 def base() -> dict:
@@ -19,16 +19,7 @@ def base() -> dict:
 
 
 def merged(path: Path) -> dict:
-    cfg = base()
-
-    def upd(a, b):
-        for k, v in b.items():
-            if isinstance(v, dict) and isinstance(a.get(k), dict):
-                upd(a[k], v)
-            else:
-                a[k] = v
-    upd(cfg, yaml.safe_load(path.read_text()))
-    return cfg
+    return merge_configs(base(), yaml.safe_load(path.read_text()))
 
 
 def test_shipped_configs_are_valid():

@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from analysis import cli  # noqa: E402
+from analysis.config import merge_configs  # noqa: E402
 from analysis.metrics import mean_shear_force  # noqa: E402
 
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -35,13 +36,7 @@ FINDINGS = ["Finding 1", "Finding 2", "Finding 3"]
 def load_config(ci: bool) -> dict:
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     if ci:
-        def upd(a, b):
-            for k, v in b.items():
-                if isinstance(v, dict) and isinstance(a.get(k), dict):
-                    upd(a[k], v)
-                else:
-                    a[k] = v
-        upd(cfg, yaml.safe_load((ROOT / "config" / "ci.yaml").read_text()))
+        cfg = merge_configs(cfg, yaml.safe_load((ROOT / "config" / "ci.yaml").read_text()))
     return cfg
 
 

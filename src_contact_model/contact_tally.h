@@ -38,6 +38,16 @@ inline double fast_log10(double x)
     return (e + l2) * 0.30102999566398120;
 }
 
+// Weight of one contact's energy in the tally: a pair whose partner is a ghost atom is computed
+// on both ranks (newton off), so each counts half; wall contacts also scale by their area ratio.
+// Returns the count weight w; wa = w times the area ratio.
+inline double contact_weight(bool is_wall, int j, int nlocal, double area_ratio, double & wa)
+{
+    const double w = (is_wall || j < nlocal) ? 1.0 : 0.5;
+    wa = is_wall ? w * area_ratio : w;
+    return w;
+}
+
 struct ContactTally
 {
     enum { PP = 0, PW = 1 };

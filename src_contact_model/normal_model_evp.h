@@ -176,8 +176,8 @@ namespace ContactModels
       if (Fn < 0.0) Fn = 0.0;   // compressive only
       const double Fd_eff = Fn - Fe;
 
-      const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
-      const double wa = sidata.is_wall ? w * sidata.area_ratio : w;
+      double wa;
+      const double w = Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa);
       if (update_history)
       {
         if (yielding)

@@ -194,9 +194,9 @@ namespace ContactModels
 
         // energy tally (only on real steps, not in setup)
         {
-            const double w = (sidata.is_wall || sidata.j < atom->nlocal) ? 1.0 : 0.5;
+            double wa;
+            const double w = Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa);
             const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-            const double wa = w * area;
             tally.elastic_t[kind] += wa * 0.5 * Ft_spring * Ft_spring / kt;
             if (update_history)
             {

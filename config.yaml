@@ -83,6 +83,8 @@ material:
   tangential_stiffness: 1.5e+8 # [Pa]
   plastic_limit: 2.0e+8      # [Pa]
   damping_ratio: 0.3         # [-] fraction of critical damping (normal and tangential)
+  tangential_damping: true   # tangential dashpot of sticking contacts (false: none; the shear only,
+                             #   the packing keeps it; docs/pipeline.md, Diagnostics)
   mu_pack: 0.4               # [-] ice-ice and ice-wall friction while packing (all cases share the packing)
   gravity: 9.81              # [m/s^2]
 

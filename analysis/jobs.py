@@ -184,6 +184,9 @@ def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_di
         "t_vramp": _g(float(ld.get("ramp_time", schema_default("loading", "ramp_time")))),
         # histogram snapshot at the start of Fig. 5's steady window (analysis/window.py subtracts it)
         "hist_win": _g(float(fig5_window(config)[0] or 0.0)),
+        # shear deck only: the packing keeps its dashpot, so a variant shears the baseline's specimen
+        "tdamp": "on" if config["material"].get("tangential_damping",
+                                                 schema_default("material", "tangential_damping")) else "off",
     }
     rc = {**schema_default("numerics", "reconsolidation"), **n.get("reconsolidation", {})}
     v |= {"recon": int(bool(rc["enabled"])), "recon_min": _g(float(rc["min_time"])),

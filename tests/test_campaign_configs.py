@@ -28,7 +28,7 @@ def test_stats_config_is_large_blocks_eight_seeds_all_cases():
 
 def test_diagnostics_variants_are_valid_and_apart():
     variants = sorted((ROOT / "config" / "diagnostics").glob("*.yaml"))
-    assert {p.stem for p in variants} == {"v0.01", "v0.02", "v0.04", "zeta0.05", "zeta0.7"}
+    assert {p.stem for p in variants} == {"v0.01", "v0.02", "v0.04", "zeta0.05", "zeta0.7", "tdamp_off"}
     roots = set()
     for p in variants:
         cfg = merged("config/diagnostics.yaml", p.relative_to(ROOT))
@@ -37,6 +37,17 @@ def test_diagnostics_variants_are_valid_and_apart():
         # the window leaves out the first 0.2 s of the run whatever the drive speed
         assert fig5_window(cfg)[0] >= 0.2 * cfg["loading"]["shear_velocity"] - 1e-12
     assert len(roots) == len(variants) and "results" not in roots
+
+
+def test_tangential_damping_variant_switches_the_shear_only():
+    """tdamp_off turns the shear deck's tangential dashpot off and keeps the baseline's packing."""
+    from analysis.jobs import pack_vars, shear_vars
+
+    base = merged("config/diagnostics.yaml", "config/diagnostics/v0.02.yaml")
+    off = merged("config/diagnostics.yaml", "config/diagnostics/tdamp_off.yaml")
+    assert shear_vars(base, "ratedep", "large", 1, "t", "p")["tdamp"] == "on"
+    assert shear_vars(off, "ratedep", "large", 1, "t", "p")["tdamp"] == "off"
+    assert pack_vars(off, "large", 1, "t") == pack_vars(base, "large", 1, "t")
 
 
 @pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")

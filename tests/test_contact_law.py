@@ -280,3 +280,60 @@ def test_plastic_limit_caps_force(liggghts, tmp_path):
 # ---------------------------------------------------------------------------------------
 def test_friction_law_cpp_unit(tmp_path):
     run_cpp_unit("test_friction_law.cpp", tmp_path)
+
+
+# ---------------------------------------------------------------------------------------
+# tangential dashpot switch (pair_style ... tangential_damping on|off; deck variable tdamp)
+# ---------------------------------------------------------------------------------------
+def ring_tangentially(tmp_path: Path, tdamp: str, zeta: float) -> dict:
+    # overlap 1e-5 m: Fn = 40 N; v0 = 0.01 m/s gives a spring force v0 sqrt(kt m) = 0.27 N, far
+    # below mu_fast Fn = 4 N, so the contact sticks and the sphere is a linear oscillator in y
+    log = run_deck(DECKS / "normal_pair.in", tmp_path / f"{tdamp}{zeta}",
+                   {"mode": "tshear", "damping": zeta, "v0": 0.01, "depth": 1e-5, "tdamp": tdamp, "dt": 2e-8})
+    return thermo_blocks(log)[-1]
+
+
+M_SPHERE = 917 * 4 / 3 * math.pi * 0.005**3
+# kt = 1.5e8 Pa x 0.01 m; the normal force Fn = kn depth = 40 N turns with the contact normal, a
+# geometric (negative) stiffness Fn / d along y (d = centre distance): w^2 = (kt - Fn/d) / m, 0.27 %
+# below kt/m (measured period: 1e-6 of this); frozen partner: meff = m
+W_RING = math.sqrt((1.5e6 - 4.0e6 * 1e-5 / (0.01 - 1e-5)) / M_SPHERE)
+
+
+def ring_energy(th: dict) -> np.ndarray:
+    """KE + normal and tangential spring energy, relative to the normal spring energy at the start."""
+    return th["ke2"] + th["ce[7]"] - th["ce[7]"][0] + th["ce[8]"]
+
+
+def test_tangential_damping_off_rings_without_loss(liggghts, tmp_path):
+    th = ring_tangentially(tmp_path, "off", 0.3)
+    e0 = 0.5 * M_SPHERE * 0.01**2
+    # no tangential dashpot: the normal dashpot sees only the tiny normal velocity of the y swing
+    # (v y / r ~ 4e-7 m/s): < 1e-6 e0
+    assert th["ce[5]"][-1] < 1e-6 * e0
+    # the energy stays e0 over ~4.5 periods; the spring sums are taken before the force
+    # evaluation, half a step from the KE: an O(w dt / 2) = 6e-4 wobble
+    assert ring_energy(th) == pytest.approx(np.full(len(th["ke2"]), e0), rel=1e-3)
+    # the last period's peak speed is still v0 (sampled every 50 steps of a 5600-step period:
+    # the sampled peak is within (pi 50 / 5600)^2 / 2 = 4e-4 of it); with the dashpot (zeta 0.1)
+    # it would be 0.06 v0
+    last = th["Time"] > th["Time"][-1] - 2 * math.pi / W_RING
+    assert np.abs(th["vy2"][last]).max() == pytest.approx(0.01, rel=1e-3)
+    assert th["ce[1]"][-1] == 0.0          # it never slipped
+
+
+@pytest.mark.parametrize("zeta", [0.1, 0.3])
+def test_tangential_dashpot_decays_as_damped_oscillator(liggghts, tmp_path, zeta):
+    th = ring_tangentially(tmp_path, "on", zeta)
+    # gamma_t = 2 zeta sqrt(m kt) (docs/commands/normal_model_evp.md): decay rate zeta sqrt(kt/m)
+    rate = zeta * math.sqrt(1.5e6 / M_SPHERE)
+    wd = math.sqrt(W_RING**2 - rate**2)
+    t = th["Time"]
+    v = 0.01 * np.exp(-rate * t) * (np.cos(wd * t) - rate / wd * np.sin(wd * t))
+    # dt = 2e-8 s is w dt = 1.1e-3; the dashpot acts on the half-step velocity: an O(zeta w dt)
+    # relative error of the decay, within 1e-3 v0 over the 4.5 periods
+    assert np.abs(th["vy2"] - v).max() < 1e-3 * 0.01
+    # what the oscillator lost is the dashpot work the tally counts (to the half-step stagger)
+    e0 = 0.5 * M_SPHERE * 0.01**2
+    assert ring_energy(th)[-1] + th["ce[5]"][-1] == pytest.approx(e0, rel=1e-3)
+    assert th["ce[5]"][-1] > 0.9 * e0

@@ -117,6 +117,7 @@ VALUE_CASES = [
     ("shear.in", {"d_shear": "0.1"}, ["flange = 0.08 is out of range (allowed: flange > d_shear = 0.1"]),
     ("shear.in", {"mu": "custom", "mu_slow": "-0.1"}, ["mu_slow = -0.1 is out of range"]),
     ("shear.in", {"energy": "2"}, ["energy = 2 is not allowed"]),
+    ("shear.in", {"tdamp": "no"}, ["tdamp = no is not allowed (allowed: on = tangential dashpot"]),
 ]
 
 

@@ -124,6 +124,8 @@ if [ "$mode" = values ]; then
   need recon_max ">=" "$(get recon_min)" "recon_max >= recon_min = $(get recon_min)"
   x=$(get hist_pairs)
   case "$x" in yes|no) ;; *) fail "hist_pairs = $x is not allowed (allowed: yes = also the block-pair histogram, no = sphere contacts only)";; esac
+  x=$(get tdamp)
+  case "$x" in on|off) ;; *) fail "tdamp = $x is not allowed (allowed: on = tangential dashpot of sticking contacts, off = none)";; esac
   x=$(get recon)
   case "$x" in 0|1) ;; *) fail "recon = $x is not allowed (allowed: 0 = shear the packing as it is, 1 = re-consolidate it with this case's friction first)";; esac
   needint check_every 1 "an integer >= 1 (steps)"
@@ -184,7 +186,7 @@ done
 # the run variables a checkpoint must share to be continued (d_shear may grow; output cadence may change)
 RUNV="size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model blk_a blk_b blk_d
       blk_t blk_nsph engine_key pack_dir mu mu_slow mu_fast v_low v_high v_shear dt sigma_n rho g zeta kn_pa kt_pa
-      plastic_pa energy ts_dt hist_every recon recon_min recon_max t_vramp tangential_shear rs_mu0 rs_A rs_B rs_V0
+      plastic_pa tdamp energy ts_dt hist_every recon recon_min recon_max t_vramp tangential_shear rs_mu0 rs_A rs_B rs_V0
       rs_Dc rs_tc rs_law rs_mu_max rs_v_init"
 v_pack_dir=$(cd "$pd" && pwd -P)
 rd=$(get run_dir)

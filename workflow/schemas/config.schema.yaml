@@ -109,6 +109,7 @@ properties:
       tangential_stiffness: {$ref: "#/definitions/positive"}
       plastic_limit: {$ref: "#/definitions/positive"}
       damping_ratio: {type: number, minimum: 0, maximum: 1}
+      tangential_damping: {type: boolean, default: true}
       gravity: {$ref: "#/definitions/nonneg"}
       mu_pack: {$ref: "#/definitions/nonneg"}
     additionalProperties: false

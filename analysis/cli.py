@@ -166,6 +166,21 @@ def cmd_report(a) -> int:
     return 0
 
 
+def cmd_diagnostics_summary(a) -> int:
+    from .diagnostics_summary import read_variants, summary_markdown, summary_table
+
+    variants = read_variants(Path(a.root))
+    if not variants:
+        raise SystemExit(f"iceshear diagnostics-summary: no <variant>/tables/runs.csv under {a.root} "
+                         "(run the diagnostics variants first: docs/pipeline.md, Diagnostics)")
+    out = Path(a.out or Path(a.root) / "summary.md")
+    tmp = out.with_suffix(".md.tmp")
+    tmp.write_text(summary_markdown(summary_table(variants)))
+    os.replace(tmp, out)
+    print(f"{out}: {len(variants)} variants ({', '.join(variants)})")
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="iceshear", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -221,6 +236,11 @@ def main(argv=None) -> int:
     for k in ("config", "metrics", "runs", "figdir", "md", "html"):
         s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_report)
+
+    s = sub.add_parser("diagnostics-summary", help="the diagnostics variants side by side (results/diagnostics/summary.md)")
+    s.add_argument("--root", default="results/diagnostics", help="folder holding one output root per variant")
+    s.add_argument("--out", default=None, help="default: <root>/summary.md")
+    s.set_defaults(func=cmd_diagnostics_summary)
 
     a = p.parse_args(argv)
     return int(a.func(a) or 0)

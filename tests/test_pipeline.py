@@ -39,6 +39,30 @@ def load_config(ci: bool) -> dict:
     return cfg
 
 
+RESUME_OVERRIDE = {"loading": {"displacement": 0.02}, "numerics": {"checkpoint_interval": 0.1}}
+
+
+def resume_setup(work: Path) -> dict:
+    """The run the kill/scancel resume tests interrupt: the CI config's mu0.4 shear of its first size
+    and seed, 0.02 m long with a checkpoint every 0.1 s (an override file written into work/config).
+    Returns its dt, time-series interval in steps, step count, run folder, target and override file."""
+    cfg = merge_configs(load_config(ci=True), RESUME_OVERRIDE)
+    size, seed = cfg["sizes"][0], cfg["seeds"][0]
+    dt = float(cfg["block_sizes"][size]["dt"])
+    over = work / "config" / "resume.yaml"
+    over.write_text(yaml.safe_dump(RESUME_OVERRIDE))
+    return {
+        "dt": dt,
+        "every": int(round(cfg["numerics"]["timeseries_interval"] / dt)),
+        "nsteps": int(round((cfg["loading"]["displacement"] / cfg["loading"]["shear_velocity"]
+                             + cfg["loading"]["ramp_time"] / 2) / dt)),
+        "displacement": cfg["loading"]["displacement"],
+        "rundir": work / "results" / "shear" / size / f"seed{seed}" / "mu0.4",
+        "target": f"results/shear/{size}/seed{seed}/mu0.4/complete.json",
+        "override": over,
+    }
+
+
 # ----------------------------------------------------------------------------- dry runs
 def dry_run(*args, cwd=ROOT):
     return subprocess.run([str(SNAKEMAKE), "-n", *args], cwd=cwd, capture_output=True, text=True, timeout=180)
@@ -334,17 +358,9 @@ def test_killed_workflow_resumes_shear_from_checkpoint(tmp_path):
     reads the checkpoint, runs only the remaining steps, and gives a whole result: every time-series
     row once, tallies and histogram continuing across the resume, the marker only at the end."""
     work = copy_tree(tmp_path / "repo")
-    cfg = merge_configs(load_config(ci=True), {"loading": {"displacement": 0.02}, "numerics": {"checkpoint_interval": 0.1}})
-    size, seed = cfg["sizes"][0], cfg["seeds"][0]
-    dt = float(cfg["block_sizes"][size]["dt"])
-    every = int(round(cfg["numerics"]["timeseries_interval"] / dt))
-    nsteps = int(round((cfg["loading"]["displacement"] / cfg["loading"]["shear_velocity"]
-                        + cfg["loading"]["ramp_time"] / 2) / dt))
-    target = f"results/shear/{size}/seed{seed}/mu0.4/complete.json"
-    rundir = work / "results" / "shear" / size / f"seed{seed}" / "mu0.4"
-    over = work / "config" / "resume.yaml"
-    over.write_text("loading:\n  displacement: 0.02\nnumerics:\n  checkpoint_interval: 0.1\n")
-    cmd = [str(SNAKEMAKE), target, "--cores", "1", "--configfile", "config/ci.yaml", str(over)]
+    r = resume_setup(work)
+    rundir, dt = r["rundir"], r["dt"]
+    cmd = [str(SNAKEMAKE), r["target"], "--cores", "1", "--configfile", "config/ci.yaml", str(r["override"])]
     ckpt = kill_between_checkpoints(cmd, rundir, dt, cwd=work, timeout=1200)
     assert not (rundir / "complete.json").exists(), "a killed run must not look complete"
     step0 = int(read_resume_state(rundir)["step0"])
@@ -352,7 +368,7 @@ def test_killed_workflow_resumes_shear_from_checkpoint(tmp_path):
     subprocess.run(cmd + ["--unlock"], cwd=work, capture_output=True, text=True, timeout=120, check=True)
     p = subprocess.run(cmd + ["--rerun-incomplete"], cwd=work, capture_output=True, text=True, timeout=1800)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
-    check_resumed_shear(rundir, ckpt, step0, step0 + nsteps, every, cfg["loading"]["displacement"])
+    check_resumed_shear(rundir, ckpt, step0, step0 + r["nsteps"], r["every"], r["displacement"])
 
 
 @needs_snakemake

@@ -30,10 +30,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.config import merge_configs
 from conftest import MEASURED
 from liggghts_run import check_resumed_shear, checkpoint_step, read_resume_state
-from test_pipeline import ROOT, SNAKEMAKE, check_figures, check_report, copy_tree, load_config
+from test_pipeline import ROOT, SNAKEMAKE, check_figures, check_report, copy_tree, load_config, resume_setup
 
 pytestmark = pytest.mark.slurm
 
@@ -305,18 +304,10 @@ def test_scancel_mid_shear_then_rerun_resumes_from_checkpoint(request, slurm_run
     # a copy of the finished SLURM tree: templates and packing are done, only the shear runs
     work = tmp_path / "repo"
     shutil.copytree(slurm_run.work, work, symlinks=True)
-    cfg = merge_configs(load_config(ci=True), {"loading": {"displacement": 0.02}, "numerics": {"checkpoint_interval": 0.1}})
-    size, seed = cfg["sizes"][0], cfg["seeds"][0]
-    dt = float(cfg["block_sizes"][size]["dt"])
-    every = int(round(cfg["numerics"]["timeseries_interval"] / dt))
-    nsteps = int(round((cfg["loading"]["displacement"] / cfg["loading"]["shear_velocity"]
-                        + cfg["loading"]["ramp_time"] / 2) / dt))
-    rundir = work / "results" / "shear" / size / f"seed{seed}" / "mu0.4"
+    r = resume_setup(work)
+    rundir, dt = r["rundir"], r["dt"]
     shutil.rmtree(rundir)                       # no checkpoint of the campaign's own (shorter) run
-    over = work / "config" / "resume.yaml"
-    over.write_text("loading:\n  displacement: 0.02\nnumerics:\n  checkpoint_interval: 0.1\n")
-    target = f"results/shear/{size}/seed{seed}/mu0.4/complete.json"
-    cmd = [str(SNAKEMAKE), target, *PROFILES, "--configfile", "config/ci.yaml", str(over)]
+    cmd = [str(SNAKEMAKE), r["target"], *PROFILES, "--configfile", "config/ci.yaml", str(r["override"])]
     first_log = tmp_path / "first.log"
     t0 = time.monotonic()
     with open(first_log, "w") as out:
@@ -362,9 +353,9 @@ def test_scancel_mid_shear_then_rerun_resumes_from_checkpoint(request, slurm_run
     t_rerun = time.monotonic() - t1
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     assert set(submitted_jobs(p.stdout + p.stderr).values()) == {"shear"}, "only the cancelled job runs again"
-    check_resumed_shear(rundir, ckpt, step0, step0 + nsteps, every, 0.02)
+    check_resumed_shear(rundir, ckpt, step0, step0 + r["nsteps"], r["every"], r["displacement"])
     measured(request, f"scancel of shear job {jid} at simulated t = {t_sim[0]:.3f} s (checkpoint at "
-                      f"{t_sim[1]:.3f} s, step {ckpt} of {step0 + nsteps}), {t_cancel - t0:.0f} s after the "
+                      f"{t_sim[1]:.3f} s, step {ckpt} of {step0 + r['nsteps']}), {t_cancel - t0:.0f} s after the "
                       f"workflow started; it saw CANCELLED "
                       f"and failed {t_seen - t_cancel:.0f} s later; rerun resumed from the checkpoint, "
                       f"{t_rerun:.0f} s")

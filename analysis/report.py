@@ -84,8 +84,11 @@ def _intervals_table(metrics: dict, keys: list[str], verdict_key: str) -> list[s
         rows.append([iv["size"], next((v["n_seeds"] for v in iv["metrics"].values() if v), 0),
                      *[_interval(iv["metrics"].get(k)) for k in keys], iv["verdicts"].get(verdict_key, "n/a")])
     level = metrics["intervals"][0]["level"] if metrics.get("intervals") else 0.95
+    few = any(str(iv["verdicts"].get(verdict_key, "")).startswith("too few seeds") for iv in metrics.get("intervals", []))
+    hint = (" For verdicts at this level, the statistics configuration runs 8 seeds: `snakemake --cores 2 "
+            "--configfile config/stats.yaml` → results/stats/report (docs/pipeline.md)." if few else "")
     return ([f"Over seeds, per block size: point value and {level * 100:g} % bootstrap interval (paired over seeds, "
-             "percentile; analysis/stats.py).", ""]
+             f"percentile; analysis/stats.py).{hint}", ""]
             + _table(["size", "seeds", *keys, "verdict on the intervals"], rows))
 
 

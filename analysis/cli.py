@@ -167,7 +167,7 @@ def cmd_report(a) -> int:
 
 
 def cmd_diagnostics_summary(a) -> int:
-    from .diagnostics_summary import read_variants, summary_markdown, summary_table
+    from .diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
 
     variants = read_variants(Path(a.root))
     if not variants:
@@ -175,7 +175,14 @@ def cmd_diagnostics_summary(a) -> int:
                          "(run the diagnostics variants first: docs/pipeline.md, Diagnostics)")
     out = Path(a.out or Path(a.root) / "summary.md")
     tmp = out.with_suffix(".md.tmp")
-    tmp.write_text(summary_markdown(summary_table(variants)))
+    scatter = None
+    if a.scatter:
+        runs = Path(a.scatter) / "tables" / "runs.csv"
+        if not runs.exists():
+            raise SystemExit(f"iceshear diagnostics-summary: --scatter {a.scatter} has no tables/runs.csv "
+                             "(run the statistics configuration first: docs/pipeline.md)")
+        scatter = seed_scatter(pd.read_csv(runs))
+    tmp.write_text(summary_markdown(summary_table(variants), scatter=scatter))
     os.replace(tmp, out)
     print(f"{out}: {len(variants)} variants ({', '.join(variants)})")
     return 0
@@ -240,6 +247,8 @@ def main(argv=None) -> int:
     s = sub.add_parser("diagnostics-summary", help="the diagnostics variants side by side (results/diagnostics/summary.md)")
     s.add_argument("--root", default="results/diagnostics", help="folder holding one output root per variant")
     s.add_argument("--out", default=None, help="default: <root>/summary.md")
+    s.add_argument("--scatter", default=None,
+                   help="output root of a many-seed campaign (e.g. results/stats) for the seed scatter")
     s.set_defaults(func=cmd_diagnostics_summary)
 
     a = p.parse_args(argv)

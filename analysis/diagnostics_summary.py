@@ -53,6 +53,13 @@ def spread(table: pd.DataFrame, case: str, variants: Sequence[str], column: str)
     return (float(v.min()), float(v.max())) if len(v) else (math.nan, math.nan)
 
 
+def seed_scatter(runs: pd.DataFrame, column: str = "f3_share_fast") -> pd.DataFrame:
+    """Per case: number of seeds, mean and sample standard deviation of a column over seeds (the
+    specimen scatter a single-seed variant's change must be compared with)."""
+    g = runs.groupby("case")[column]
+    return pd.DataFrame({"n": g.count(), "mean": g.mean(), "sd": g.std(ddof=1)})
+
+
 def _pct(x: float) -> str:
     return "n/a" if x != x else f"{100 * x:.1f} %"
 
@@ -93,8 +100,10 @@ def answer_lines(table: pd.DataFrame, case: str, baseline: str = "v0.02",
     return out
 
 
-def summary_markdown(table: pd.DataFrame, cases: Sequence[str] | None = None, **kw) -> str:
-    """The summary page: the side-by-side table and the answer lines per case."""
+def summary_markdown(table: pd.DataFrame, cases: Sequence[str] | None = None,
+                     scatter: pd.DataFrame | None = None, **kw) -> str:
+    """The summary page: the side-by-side table, the answer lines per case and, if given, the seed
+    scatter of the fast share (``seed_scatter`` of a many-seed campaign)."""
     cases = list(cases) if cases else sorted(table["case"].unique())
     L = ["# Diagnostics across variants: why the fast energy is where it is", "",
          "Each variant is one file of `config/diagnostics/` over `config/diagnostics.yaml` (large blocks, seed 1); "
@@ -107,5 +116,11 @@ def summary_markdown(table: pd.DataFrame, cases: Sequence[str] | None = None, **
         L.append("| " + " | ".join([r["variant"], r["case"], *vals]) + " |")
     L += ["", "## The four explanations, with their numbers", ""]
     for c in cases:
-        L += answer_lines(table, c, **kw) + [""]
+        L += answer_lines(table, c, **kw)
+        if scatter is not None and c in scatter.index and scatter.loc[c, "n"] >= 2:
+            s = scatter.loc[c]
+            L.append(f"- **seed scatter** ({c}): over {int(s['n'])} seeds of the same configuration the window fast "
+                     f"share is {_pct(s['mean'])} ± {_pct(s['sd'])} (sd): a single-seed variant's change smaller "
+                     "than about 2 sd is within specimen scatter.")
+        L.append("")
     return "\n".join(L) + "\n"

@@ -5,7 +5,8 @@ import pandas as pd
 import pytest
 
 from analysis.cli import main
-from analysis.diagnostics_summary import COLUMNS, answer_lines, read_variants, spread, summary_markdown, summary_table
+from analysis.diagnostics_summary import (COLUMNS, answer_lines, read_variants, seed_scatter, spread,
+                                          summary_markdown, summary_table)
 
 
 def runs(fast: float, viscous: float, cases=("mu0.1", "ratedep")) -> pd.DataFrame:
@@ -54,3 +55,13 @@ def test_command_reads_variant_roots_and_refuses_an_empty_root(tmp_path):
     assert md == summary_markdown(summary_table(VARIANTS)) and md.count("\n| zeta0.7 |") == 2
     with pytest.raises(SystemExit, match="no <variant>/tables/runs.csv"):
         main(["diagnostics-summary", "--root", str(tmp_path / "empty")])
+
+
+def test_seed_scatter_is_the_sample_sd_and_is_quoted():
+    many = pd.concat([runs(f, 0.1, cases=("ratedep",)).assign(seed=k) for k, f in enumerate((0.1, 0.2, 0.3), 1)])
+    sc = seed_scatter(many)
+    assert sc.loc["ratedep", "n"] == 3 and sc.loc["ratedep", "mean"] == pytest.approx(0.2)
+    assert sc.loc["ratedep", "sd"] == pytest.approx(0.1)           # sample sd of 0.1, 0.2, 0.3
+    md = summary_markdown(summary_table(VARIANTS), scatter=sc)
+    assert "over 3 seeds of the same configuration the window fast share is 20.0 % ± 10.0 % (sd)" in md
+    assert md.count("seed scatter") == 1                            # mu0.1 has no scatter row

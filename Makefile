@@ -3,18 +3,21 @@
 CORES ?= 2
 PY := .venv/bin/python
 
-.PHONY: engine test test-fast test-engine test-slurm campaign ci-campaign bench clean-results
+.PHONY: engine engine-superquadric test test-fast test-engine test-slurm campaign ci-campaign bench clean-results
 
 engine:            ## build (or re-link the cached) engine: bin/liggghts, lib/libliggghts.so
 	bash engine/build.sh
 
-test: engine       ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py)
+engine-superquadric: ## the second build for flat-faced superquadric blocks: bin/liggghts-superquadric (docs/superquadric.md)
+	bash engine/build.sh superquadric
+
+test: engine engine-superquadric  ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py)
 	$(PY) -m pytest -q tests
 
 test-fast:         ## unit tests only (seconds; no engine, slow, campaign or slurm tier, no engine build)
 	$(PY) -m pytest -q -m "not engine and not slow and not campaign and not slurm" tests
 
-test-engine: engine  ## unit + engine tiers (no slow, no campaign, no slurm)
+test-engine: engine engine-superquadric  ## unit + engine tiers (no slow, no campaign, no slurm)
 	$(PY) -m pytest -q -m "not slow and not campaign and not slurm" tests
 
 test-slurm: engine   ## the slurm tier alone: starts the local SLURM cluster, runs the CI campaign through it, stops it (root)

@@ -13,7 +13,17 @@
 #                   instead of Debian's source package (no checksum check then)
 #   ICESHEAR_CACHE  cache root (default: ~/.cache/iceshear)
 #   JOBS            parallel compile jobs (default: nproc)
+#
+# Variant (first argument, default plain):
+#   plain         the clump engine: bin/liggghts, lib/ (its key and flags are the original ones)
+#   superquadric  the same sources compiled with SQ_FLAGS below, plus src_superquadric/ and
+#                 engine/superquadric.whitelist: bin/liggghts-superquadric (flat-faced blocks,
+#                 docs/superquadric.md). A second build, because the flags cost the clump path ~3 %.
 set -euo pipefail
+VARIANT=${1:-plain}
+SQ_FLAGS="-DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -DHAVE_TR1_CMATH"
+# CMakeLists' default CMAKE_CXX_FLAGS, which setting CMAKE_CXX_FLAGS replaces
+CMAKE_DEFAULT_CXX_FLAGS="-O2 -funroll-loops -fstrict-aliasing -Wall -Wno-uninitialized -std=c++11 -Wno-literal-suffix -fPIC"
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 CACHE=${ICESHEAR_CACHE:-$HOME/.cache/iceshear}
@@ -22,7 +32,10 @@ EXPECTED_SHA256=c18721d9a870c5170f03b91e4f1ffe13335c66ed1f0ff2c64ebd3be91c37867a
 TARBALL_NAME=liggghts_3.8.0+repack1.orig.tar.xz
 
 die() { echo "engine/build.sh: error: $*" >&2; exit 1; }
-log() { echo "[engine] $*" >&2; }
+log() { if [ "$VARIANT" = plain ]; then echo "[engine] $*" >&2; else echo "[engine $VARIANT] $*" >&2; fi; }
+case "$VARIANT" in plain|superquadric) ;; *)
+  die "unknown variant '$VARIANT' (allowed: plain, superquadric)";;
+esac
 
 mkdir -p "$CACHE/src"
 
@@ -66,17 +79,31 @@ fi
 # ---- 2. cache key ----------------------------------------------------------------------
 OUR_FILES=$(cd "$REPO" && find engine/patches engine/build.sh engine/user.whitelist src_contact_model \
   -type f \( -name "*.patch" -o -name "*.sh" -o -name "*.whitelist" -o -name "*.h" -o -name "*.cpp" \) | LC_ALL=C sort)
-KEY=$( { echo "$SRC_HASH"; (cd "$REPO" && sha256sum $OUR_FILES); } | sha256sum | cut -c1-16)
+if [ "$VARIANT" = plain ]; then
+  KEY=$( { echo "$SRC_HASH"; (cd "$REPO" && sha256sum $OUR_FILES); } | sha256sum | cut -c1-16)
+else
+  # the plain key's inputs, then the variant's flags and its own files
+  SQ_FILES=$(cd "$REPO" && find src_superquadric engine/superquadric.whitelist \
+    -type f \( -name "*.whitelist" -o -name "*.h" -o -name "*.cpp" \) | LC_ALL=C sort)
+  KEY=$( { echo "$SRC_HASH"; (cd "$REPO" && sha256sum $OUR_FILES); echo "variant superquadric: $SQ_FLAGS";
+           (cd "$REPO" && sha256sum $SQ_FILES); } | sha256sum | cut -c1-16)
+fi
 PREFIX="$CACHE/engine/$KEY"
 
 # (re)point a link only when its target changes, so its mtime stays put for Snakemake
 relink() { [ "$(readlink "$2" 2>/dev/null)" = "$1" ] || ln -sfn "$1" "$2"; }
 link_into_repo() {
   mkdir -p "$REPO/bin"
-  relink "$PREFIX/bin/liggghts" "$REPO/bin/liggghts"
-  relink "$PREFIX/lib" "$REPO/lib"
-  relink "$PREFIX/src" "$REPO/engine/src.current"
-  [ "$(cat "$REPO/engine/.current-key" 2>/dev/null)" = "$KEY" ] || echo "$KEY" > "$REPO/engine/.current-key"
+  if [ "$VARIANT" = plain ]; then
+    relink "$PREFIX/bin/liggghts" "$REPO/bin/liggghts"
+    relink "$PREFIX/lib" "$REPO/lib"
+    relink "$PREFIX/src" "$REPO/engine/src.current"
+    [ "$(cat "$REPO/engine/.current-key" 2>/dev/null)" = "$KEY" ] || echo "$KEY" > "$REPO/engine/.current-key"
+  else
+    relink "$PREFIX/bin/liggghts" "$REPO/bin/liggghts-$VARIANT"
+    relink "$PREFIX/src" "$REPO/engine/src.$VARIANT"
+    [ "$(cat "$REPO/engine/.current-key-$VARIANT" 2>/dev/null)" = "$KEY" ] || echo "$KEY" > "$REPO/engine/.current-key-$VARIANT"
+  fi
 }
 
 if [ -x "$PREFIX/bin/liggghts" ] && [ -f "$PREFIX/lib/libliggghts.so" ] && [ -f "$PREFIX/.complete" ]; then
@@ -87,6 +114,8 @@ fi
 
 # ---- 3. prepare a patched tree at a fixed path (fixed so ccache hits across keys) --------
 WORK="$CACHE/work"
+# the variant keeps its own tree and build dir, so switching does not recompile the plain one
+[ "$VARIANT" = plain ] || WORK="$CACHE/work-$VARIANT"
 # one build at a time per cache (two clones building at once would share $WORK)
 mkdir -p "$CACHE"
 exec 9>"$CACHE/.build.lock"
@@ -121,6 +150,10 @@ for f in "$REPO"/src_contact_model/*.h "$REPO"/src_contact_model/*.cpp; do
 done
 # Our combinations go on the fast templated path (Make.sh merges the user whitelist).
 cp "$REPO/engine/user.whitelist" "$TREE/src/style_contact_model_user.whitelist"
+if [ "$VARIANT" = superquadric ]; then
+  cp "$REPO"/src_superquadric/*.h "$REPO"/src_superquadric/*.cpp "$TREE/src/"
+  cat "$REPO/engine/superquadric.whitelist" >> "$TREE/src/style_contact_model_user.whitelist"
+fi
 # Stable version string (Make.sh stamps date/user/git into version_liggghts.h, which would
 # defeat ccache for every file including it).
 sed -i 's/^  builddate=.*/  builddate=iceshear-'"$KEY"'/; s/^  wai=.*/  wai=iceshear/' "$TREE/src/Make.sh"
@@ -129,6 +162,8 @@ sed -i 's/^  builddate=.*/  builddate=iceshear-'"$KEY"'/; s/^  wai=.*/  wai=ices
 BUILD="$WORK/build"
 mkdir -p "$BUILD"
 LAUNCH=()
+FLAGS=()
+[ "$VARIANT" = plain ] || FLAGS=(-DCMAKE_CXX_FLAGS="$CMAKE_DEFAULT_CXX_FLAGS $SQ_FLAGS")
 if command -v ccache >/dev/null; then
   export CCACHE_DIR=${CCACHE_DIR:-$CACHE/ccache}
   export CCACHE_BASEDIR="$WORK"
@@ -141,7 +176,7 @@ fi
 log "configure (key $KEY)"
 cmake -S "$TREE/src" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DCMAKE_DISABLE_FIND_PACKAGE_VTK=ON \
-  -DCMAKE_DISABLE_FIND_PACKAGE_JPEG=ON "${LAUNCH[@]}" \
+  -DCMAKE_DISABLE_FIND_PACKAGE_JPEG=ON "${LAUNCH[@]}" "${FLAGS[@]}" \
   -DCMAKE_INSTALL_PREFIX="$PREFIX" > "$WORK/cmake.log" 2>&1 || { tail -30 "$WORK/cmake.log"; die "cmake failed (log: $WORK/cmake.log)"; }
 log "compile with $JOBS jobs (cold: ~4 min on 2 cores here; log: $WORK/make.log)"
 start=$(date +%s)

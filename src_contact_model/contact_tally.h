@@ -49,6 +49,9 @@
 #include <cstring>
 #include <stdint.h>
 #include <vector>
+#ifdef NONSPHERICAL_ACTIVE_FLAG
+#include "vector_liggghts.h"
+#endif
 
 namespace LAMMPS_NS { class LAMMPS; }
 
@@ -444,7 +447,7 @@ inline CoulombStep coulomb_step(const SurfacesIntersectData &sidata, double *she
 // block-pair interaction) and the force/torque application to the particles (and the wall work).
 // Ft1..Ft3 is the tangential force on i after the Coulomb cap; Ft_spring the spring's force
 // magnitude; damp_offset the contact history's slot of the previous dashpot force (updated here);
-// self keys a primitive wall.
+// self keys a primitive wall; x are the atom positions (the torque arm of non-spherical particles).
 template <class SurfacesIntersectData, class ForceData>
 inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectData &sidata,
                                        ForceData &i_forces, ForceData &j_forces, int kind, int nlocal,
@@ -452,7 +455,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
                                        double Ft1, double Ft2, double Ft3, double Ft_spring,
                                        double Ft_friction, bool sliding, double kt, double e_friction,
                                        const double Fdamp[3], int damp_offset, double vrel,
-                                       double enx, double eny, double enz)
+                                       double enx, double eny, double enz, double *const *x)
 {
     // energy tally (only on real steps, not in setup)
     {
@@ -503,14 +506,35 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
 
     double torque_i[3];
     double torque_j[3];
-    torque_i[0] = -sidata.cri * tor1;
-    torque_i[1] = -sidata.cri * tor2;
-    torque_i[2] = -sidata.cri * tor3;
-    if (!sidata.is_wall)
+#ifdef NONSPHERICAL_ACTIVE_FLAG
+    // the force acts at the contact point: arm (contact point - centre), as LIGGGHTS'
+    // tangential_model_history.h; -r (n x Ft) holds for spheres only
+    if (sidata.is_non_spherical)
     {
-        torque_j[0] = -sidata.crj * tor1;
-        torque_j[1] = -sidata.crj * tor2;
-        torque_j[2] = -sidata.crj * tor3;
+        const double Ft_i[3] = { Ft1, Ft2, Ft3 };
+        double xci[3];
+        LAMMPS_NS::vectorSubtract3D(sidata.contact_point, x[sidata.i], xci);
+        LAMMPS_NS::vectorCross3D(xci, Ft_i, torque_i);
+        if (!sidata.is_wall)
+        {
+            const double Ft_j[3] = { -Ft1, -Ft2, -Ft3 };
+            double xcj[3];
+            LAMMPS_NS::vectorSubtract3D(sidata.contact_point, x[sidata.j], xcj);
+            LAMMPS_NS::vectorCross3D(xcj, Ft_j, torque_j);
+        }
+    }
+    else
+#endif
+    {
+        torque_i[0] = -sidata.cri * tor1;
+        torque_i[1] = -sidata.cri * tor2;
+        torque_i[2] = -sidata.cri * tor3;
+        if (!sidata.is_wall)
+        {
+            torque_j[0] = -sidata.crj * tor1;
+            torque_j[1] = -sidata.crj * tor2;
+            torque_j[2] = -sidata.crj * tor3;
+        }
     }
 
     if(sidata.is_wall)

@@ -142,10 +142,21 @@ namespace ContactModels
     // Pair: c^2 = 4 (r_i^2 - a^2), a = (d^2 + r_i^2 - r_j^2) / (2d), d = centre distance, so
     // c^2 d^2 = 4 d^2 r_i^2 - (d^2 + r_i^2 - r_j^2)^2: no division or sqrt in the force loop.
     // Wall: c^2 = 4 delta (2 r - delta).
+    // Non-spherical (superquadric) bodies: radi/radj are volume-equivalent sphere radii, not the
+    // contact's; the chord is that of a sphere of the surface model's effective radius reff
+    // (curvature-based with surface superquadric curvature_radius_method): c^2 = 4 delta (2 reff - delta),
+    // exact for a wall and the small-overlap limit 8 reff delta of the pair lens.
     static inline double chord_sq_scaled(const SurfacesIntersectData & sidata, double & den2)
     {
       const double ri = sidata.radi;
       const double dn = sidata.deltan;
+#ifdef NONSPHERICAL_ACTIVE_FLAG
+      if (sidata.is_non_spherical)
+      {
+        den2 = 1.0;
+        return 4.0 * dn * (2.0*sidata.reff - dn);
+      }
+#endif
       if (sidata.is_wall)
       {
         den2 = 1.0;
@@ -247,6 +258,31 @@ namespace ContactModels
         j_forces.delta_F[1] += -Fn * sidata.en[1];
         j_forces.delta_F[2] += -Fn * sidata.en[2];
       }
+#ifdef NONSPHERICAL_ACTIVE_FLAG
+      // on a non-spherical body the normal force acts off-centre: torque (contact point - centre) x F,
+      // as LIGGGHTS' normal_model_hooke_stiffness.h
+      if (sidata.is_non_spherical)
+      {
+        const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
+        const double Fn_i[3] = { Fn * area * sidata.en[0], Fn * area * sidata.en[1], Fn * area * sidata.en[2] };
+        double xci[3], torque_i[3];
+        vectorSubtract3D(sidata.contact_point, atom->x[sidata.i], xci);
+        vectorCross3D(xci, Fn_i, torque_i);
+        i_forces.delta_torque[0] += torque_i[0];
+        i_forces.delta_torque[1] += torque_i[1];
+        i_forces.delta_torque[2] += torque_i[2];
+        if (!sidata.is_wall)
+        {
+          const double Fn_j[3] = { -Fn_i[0], -Fn_i[1], -Fn_i[2] };
+          double xcj[3], torque_j[3];
+          vectorSubtract3D(sidata.contact_point, atom->x[sidata.j], xcj);
+          vectorCross3D(xcj, Fn_j, torque_j);
+          j_forces.delta_torque[0] += torque_j[0];
+          j_forces.delta_torque[1] += torque_j[1];
+          j_forces.delta_torque[2] += torque_j[2];
+        }
+      }
+#endif
     }
 
     void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)

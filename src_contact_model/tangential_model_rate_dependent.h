@@ -181,7 +181,7 @@ namespace ContactModels
         Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, kind, atom->nlocal, dt,
                                              update_history, this, cs.Ft[0], cs.Ft[1], cs.Ft[2], cs.Ft_spring,
                                              cs.Ft_friction, cs.sliding, kt, cs.e_friction, cs.Fdamp,
-                                             damp_offset, vrel, enx, eny, enz);
+                                             damp_offset, vrel, enx, eny, enz, atom->x);
     }
 
     inline void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)

@@ -1,0 +1,300 @@
+"""Flat-faced superquadric blocks (docs/superquadric.md): the second engine build, fix
+planar/constraint, and our contact models on superquadrics, each against an analytic answer.
+
+The superquadric build is bin/liggghts-superquadric (`bash engine/build.sh superquadric`,
+`make engine-superquadric`); ICESHEAR_LIGGGHTS_SQ overrides it.
+
+Tolerances: the Coulomb limit and the constraint are imposed exactly, so round-off (1e-6 relative,
+or exact zeros) is asked for there; where time integration or the single-point contact of a
+superquadric enters, the tolerance is derived at each test.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import re
+import subprocess
+from pathlib import Path
+from typing import Dict
+
+import numpy as np
+import pytest
+
+from liggghts_run import DECKS, REPO, paper_eq1, run_deck, thermo_blocks
+
+pytestmark = pytest.mark.engine
+
+SQ_FLAGS = "-DSUPERQUADRIC_ACTIVE_FLAG -DNONSPHERICAL_ACTIVE_FLAG -DHAVE_TR1_CMATH"
+
+
+@pytest.fixture(scope="session")
+def liggghts_sq() -> Path:
+    exe = Path(os.environ.get("ICESHEAR_LIGGGHTS_SQ", REPO / "bin" / "liggghts-superquadric"))
+    if not exe.exists():
+        pytest.fail(f"{exe} missing: run `make engine-superquadric`")
+    return exe
+
+
+def read_dump(path: Path) -> Dict[str, np.ndarray]:
+    """Last frame of a LAMMPS custom dump as {column: values}, sorted by id."""
+    lines = path.read_text().splitlines()
+    starts = [i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")]
+    cols = lines[starts[-1]].split()[2:]
+    rows = [list(map(float, line.split())) for line in lines[starts[-1] + 1:] if line.strip()]
+    arr = np.array(rows)
+    arr = arr[np.argsort(arr[:, 0])]
+    return {c: arr[:, k] for k, c in enumerate(cols)}
+
+
+def dump_frames(path: Path) -> list:
+    """Every frame of a one-atom custom dump: [(step, {column: value})]."""
+    lines = path.read_text().splitlines()
+    frames = []
+    for i, line in enumerate(lines):
+        if line.startswith("ITEM: TIMESTEP"):
+            step = int(lines[i + 1])
+        if line.startswith("ITEM: ATOMS"):
+            cols = line.split()[2:]
+            frames.append((step, dict(zip(cols, map(float, lines[i + 1].split())))))
+    return frames
+
+
+# ---------------------------------------------------------------------------------------
+# the build variant
+# ---------------------------------------------------------------------------------------
+def plain_key_by_the_original_formula() -> str:
+    """engine/build.sh's key as it was before the variant existed: the source hash, then
+    `sha256sum` of engine/patches, build.sh, user.whitelist and src_contact_model/."""
+    prefix = (REPO / "engine" / "src.current").resolve().parent
+    src_hash = (prefix / "SOURCE_SHA256").read_text().strip()
+    files = []
+    for top in ("engine/patches", "engine/build.sh", "engine/user.whitelist", "src_contact_model"):
+        p = REPO / top
+        for f in ([p] if p.is_file() else p.rglob("*")):
+            if f.is_file() and f.suffix in (".patch", ".sh", ".whitelist", ".h", ".cpp"):
+                files.append(f.relative_to(REPO).as_posix())
+    text = src_hash + "\n" + "".join(
+        f"{hashlib.sha256((REPO / f).read_bytes()).hexdigest()}  {f}\n"
+        for f in sorted(files, key=lambda s: s.encode()))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def help_text(exe: Path) -> str:
+    return subprocess.run([str(exe), "-h"], capture_output=True, text=True, errors="replace").stdout
+
+
+def test_plain_build_key_and_styles_unchanged(liggghts):
+    # nothing of the variant enters the plain key or the plain binary
+    assert (REPO / "engine" / ".current-key").read_text().strip() == plain_key_by_the_original_formula()
+    assert (liggghts.resolve().parent / "ENGINE_KEY").read_text().strip() == plain_key_by_the_original_formula()
+    out = help_text(liggghts)
+    assert "superquadric" not in out
+    assert "planar/constraint" not in out
+    assert not (REPO / "engine" / "src.current" / "fix_planar_constraint.h").exists()
+
+
+def test_superquadric_build_lists_its_styles(liggghts, liggghts_sq):
+    out = help_text(liggghts_sq)
+    atom_styles = out.split("* Atom styles:")[1].split("* Integrate styles:")[0]
+    fixes = out.split("* Fix styles")[1].split("* Compute styles:")[0]
+    computes = out.split("* Compute styles:")[1].split("* Pair styles:")[0]
+    surfaces = out.split("* Surface models for pair gran:")[1].split("* Normal models")[0]
+    assert re.search(r"\bsuperquadric\b", atom_styles)
+    for f in ("nve/superquadric", "particletemplate/superquadric", "planar/constraint", "contact/energy"):
+        assert re.search(rf"(^|\s){re.escape(f)}(\s|$)", fixes), f
+    assert "erotate/superquadric" in computes
+    assert re.search(r"\bsuperquadric\b", surfaces)
+    assert re.search(r"\bevp\b", out.split("* Normal models for pair gran:")[1])
+    # its own key, recorded next to its binary, different from the plain one
+    key = (REPO / "engine" / ".current-key-superquadric").read_text().strip()
+    assert (liggghts_sq.resolve().parent / "ENGINE_KEY").read_text().strip() == key
+    assert key != (REPO / "engine" / ".current-key").read_text().strip()
+
+
+def test_superquadric_combinations_are_whitelisted(liggghts_sq):
+    style = (REPO / "engine" / "src.superquadric" / "style_contact_model.h").read_text()
+    lines = [ln.strip() for ln in (REPO / "engine" / "superquadric.whitelist").read_text().splitlines() if ln.strip()]
+    assert lines and all("SURFACE_SUPERQUADRIC" in ln for ln in lines)
+    for line in lines + [ln.strip() for ln in (REPO / "engine" / "user.whitelist").read_text().splitlines() if ln.strip()]:
+        assert line in style
+
+
+def test_superquadric_rebuild_is_a_cache_hit(liggghts_sq):
+    out = subprocess.run(["bash", str(REPO / "engine" / "build.sh"), "superquadric"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "up to date" in out.stderr and "compile" not in out.stderr
+    # and the plain links were not touched
+    assert "bin/liggghts-superquadric" not in os.readlink(REPO / "bin" / "liggghts")
+
+
+def test_unknown_variant_is_a_clear_error():
+    out = subprocess.run(["bash", str(REPO / "engine" / "build.sh"), "ellipsoid"], capture_output=True, text=True)
+    assert out.returncode != 0
+    assert "unknown variant 'ellipsoid'" in out.stderr and "plain, superquadric" in out.stderr
+
+
+def test_spheres_bitwise_identical_in_both_builds(liggghts, liggghts_sq, tmp_path):
+    # the non-spherical branches are taken only for superquadrics: a sphere packing gives the
+    # same trajectory, digit for digit, in both builds
+    dumps = {}
+    for name, exe in (("plain", liggghts), ("sq", liggghts_sq)):
+        out = tmp_path / f"{name}.dump"
+        run_deck(DECKS / "packed_box.in", tmp_path / name,
+                 {"normal": "evp", "tangential": "rate_dependent", "out": out}, binary=exe)
+        dumps[name] = out.read_text()
+    assert dumps["plain"] == dumps["sq"]
+
+
+# ---------------------------------------------------------------------------------------
+# fix planar/constraint
+# ---------------------------------------------------------------------------------------
+def test_planar_pile_stays_exactly_planar(liggghts_sq, tmp_path):
+    # 12 blocks with z offsets up to 0.1 mm, random spin about x, y, z, dropped on a floor
+    run_deck(DECKS / "sq_planar.in", tmp_path, {"planar": 1}, binary=liggghts_sq)
+    start, end = read_dump(tmp_path / "planar_start.txt"), read_dump(tmp_path / "planar_end.txt")
+    assert len(end["id"]) == 12                                   # nothing lost
+    assert np.abs(start["z"]).max() > 1e-5                        # the offsets are there
+    np.testing.assert_array_equal(end["z"], start["z"])           # each keeps its own z, exactly
+    for c in ("quat2", "quat3", "omegax", "omegay", "angmomx", "angmomy"):
+        assert np.all(end[c] == 0.0), c                           # rotation about z only
+    # unit quaternions (w, 0, 0, z): to round-off
+    np.testing.assert_allclose(end["quat1"] ** 2 + end["quat4"] ** 2, 1.0, rtol=0, atol=1e-14)
+
+
+def test_planar_pile_control_leaves_the_plane(liggghts_sq, tmp_path):
+    # the same pile without the constraint: blocks tip out of the plane (so the test above can fail)
+    run_deck(DECKS / "sq_planar.in", tmp_path, {"planar": 0, "t_end": 0.1}, binary=liggghts_sq)
+    start, end = read_dump(tmp_path / "planar_start.txt"), read_dump(tmp_path / "planar_end.txt")
+    n = min(len(start["z"]), len(end["z"]))
+    assert np.abs(end["z"][:n] - start["z"][:n]).max() > 1e-4 or np.abs(end["quat2"]).max() > 0.01
+
+
+@pytest.mark.parametrize("wz", [50.0, -120.0])
+def test_spinning_block_keeps_lz(liggghts_sq, tmp_path, wz):
+    dt, nout = 5e-6, 1000
+    run_deck(DECKS / "sq_spin.in", tmp_path, {"wz": wz, "wxy": 20.0, "dt": dt, "nout": nout}, binary=liggghts_sq)
+    frames = dump_frames(tmp_path / "spin.txt")
+    assert len(frames) == 21
+    lz0 = frames[0][1]["angmomz"]
+    phi_prev = None
+    for step, f in frames:
+        assert f["omegax"] == 0.0 and f["omegay"] == 0.0 and f["quat2"] == 0.0 and f["quat3"] == 0.0
+        # no torque: L_z and omega_z stay what `set omegaz` gave, but for round-off: nve/superquadric
+        # turns L into the body frame and back every half step (a few roundings of 1.1e-16 each,
+        # systematic in sign): measured 1.4e-11 after 40000 half steps; bound 1e-10
+        assert f["angmomz"] == pytest.approx(lz0, rel=1e-10)
+        assert f["omegaz"] == pytest.approx(wz, rel=1e-10)
+        # the angle about z grows as wz t from the initial 10 deg (unwrapped)
+        phi = 2.0 * math.atan2(f["quat4"], f["quat1"])
+        if phi_prev is not None:
+            phi += 2 * math.pi * round((phi_prev - phi) / (2 * math.pi))
+        phi_prev = phi
+        expected = math.radians(10.0) + wz * step * dt
+        # the implicit quaternion update is exact for a fixed axis up to round-off: 1e-9 rad
+        assert phi == pytest.approx(expected, abs=1e-9)
+
+
+def test_planar_constraint_must_be_the_last_force_fix(liggghts_sq, tmp_path):
+    deck = tmp_path / "late.in"
+    text = (DECKS / "sq_spin.in").read_text().replace(
+        "compute rke", "fix late all addforce 0.0 0.0 1.0\ncompute rke")
+    deck.write_text(text)
+    with pytest.raises(RuntimeError) as err:
+        run_deck(deck, tmp_path / "run", {"nsteps": 10}, binary=liggghts_sq)
+    assert "define fix planar/constraint after every force fix" in str(err.value)
+
+
+# ---------------------------------------------------------------------------------------
+# our contact models on superquadrics: mu(v) on a slide
+# ---------------------------------------------------------------------------------------
+SPEEDS = [1e-7, 1e-6, 3e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1]
+
+
+@pytest.mark.parametrize("v", SPEEDS)
+def test_superquadric_ft_over_fn_is_mu_of_v(liggghts_sq, tmp_path, v):
+    log = run_deck(DECKS / "sq_slide_wall.in", tmp_path, {"v": v}, binary=liggghts_sq)
+    last = thermo_blocks(log)[-1]
+    ft, fn, fz = last["hold[1]"][-1], last["hold[2]"][-1], last["hold[3]"][-1]
+    # kn delta0 = 4e8 Pa x 0.01 m x 1e-6 m = 4 N: the flat face's overlap is found to 1e-9
+    assert fn == pytest.approx(4.0, rel=1e-6)
+    assert abs(fz) < 1e-9 * fn
+    # sliding: |Ft| = mu(v) Fn is imposed, only round-off remains
+    # (the wall moves in +x and drags the held block along: Ft > 0)
+    assert ft / fn == pytest.approx(paper_eq1(v), rel=1e-6)
+
+
+def test_superquadric_constant_mu_is_flat(liggghts_sq, tmp_path):
+    for v in (1e-7, 1e-4, 1e-1):
+        log = run_deck(DECKS / "sq_slide_wall.in", tmp_path / f"v{v}",
+                       {"v": v, "mu_slow": 0.3, "mu_fast": 0.3}, binary=liggghts_sq)
+        last = thermo_blocks(log)[-1]
+        assert last["hold[1]"][-1] / last["hold[2]"][-1] == pytest.approx(0.3, rel=1e-6)
+
+
+# ---------------------------------------------------------------------------------------
+# the incline: a free block that may tip (the torque arm of the contact point)
+# ---------------------------------------------------------------------------------------
+def sq_incline(binary: Path, tmp_path: Path, theta: float, **extra) -> dict:
+    run = tmp_path / f"theta{theta}"
+    log = run_deck(DECKS / "sq_incline.in", run, {"theta": theta, **extra}, binary=binary)
+    th = thermo_blocks(log)[-1]
+    frames = dump_frames(run / "incline_quat.txt")
+    th["phi_deg"] = np.array([math.degrees(2 * math.atan2(f["quat4"], f["quat1"])) for _, f in frames])
+    return th
+
+
+@pytest.mark.parametrize("theta", [20.0, 30.0])
+def test_superquadric_block_sticks_below_atan_mu_slow(liggghts_sq, tmp_path, theta):
+    # tilted slowly (0.1 s), so mu = mu_slow = 0.7 > tan(theta) (see test_contact_law.py)
+    th = sq_incline(liggghts_sq, tmp_path, theta, t_ramp=0.1, t_end=0.2)
+    # the Coulomb limit is never reached: no slip work at all
+    assert th["ce[2]"][-1] == 0.0
+    # the block tips by ~0.005 deg to put the contact point under the resultant, and its centre
+    # moves by b phi with it (clockwise phi < 0 for x > 0); the contact point itself only creeps by
+    # the spring: one tangential spring carries m g sin(theta) <= m g / kt = 1.2e-8 m
+    b = 0.005
+    phi = math.radians(th["phi_deg"][-1])
+    assert abs(th["x"][-1] + b * phi) < 2e-8
+    assert np.abs(th["phi_deg"]).max() < 0.1
+
+
+def test_superquadric_block_slides_above_atan_mu_constant(liggghts_sq, tmp_path):
+    theta, mu = 40.0, 0.7
+    th = sq_incline(liggghts_sq, tmp_path, theta, mu_fast=mu)
+    t = th["Time"][-1]
+    a = 9.81 * (math.sin(math.radians(theta)) - mu * math.cos(math.radians(theta)))
+    # with -r (n x F) instead of the contact point's arm the block spun to -42 deg in 0.5 s and
+    # Ft/Fn reached -0.3 (docs/superquadric.md); with the arm it tips by a fraction of a degree
+    assert np.abs(th["phi_deg"]).max() < 1.0
+    # it rocks about that tilt (the single contact point moves along the rounded face), which
+    # modulates Fn and so the friction: 1 % on x and v (measured 3e-3 and 1e-3)
+    assert th["x"][-1] == pytest.approx(0.5 * a * t * t, rel=1e-2)
+    assert th["vx"][-1] == pytest.approx(a * t, rel=1e-2)
+
+
+def test_superquadric_block_slides_rate_dependent_as_ode(liggghts_sq, tmp_path):
+    theta = 36.0
+    th = sq_incline(liggghts_sq, tmp_path, theta, t_end=0.3)
+    s, c, g = math.sin(math.radians(theta)), math.cos(math.radians(theta)), 9.81
+    v, x, h = 0.0, 0.0, 1e-5
+    acc = lambda u: g * (s - paper_eq1(u) * c)  # noqa: E731
+    for _ in range(int(round(th["Time"][-1] / h))):
+        k1 = acc(v); k2 = acc(v + 0.5 * h * k1); k3 = acc(v + 0.5 * h * k2); k4 = acc(v + h * k3)
+        x += h * v + h * h / 6 * (k1 + k2 + k3)
+        v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    # 2 %: the clump's 1 % (half-step velocity, kinks of mu(v)) plus the rocking's 1 % above
+    assert th["vx"][-1] == pytest.approx(v, rel=2e-2)
+    assert th["x"][-1] == pytest.approx(x, rel=2e-2)
+
+
+@pytest.mark.parametrize("theta,mu_fast", [(40.0, 0.1), (40.0, 0.7), (36.0, 0.1)])
+def test_superquadric_incline_energy_budget_closes(liggghts_sq, tmp_path, theta, mu_fast):
+    th = sq_incline(liggghts_sq, tmp_path, theta, mu_fast=mu_fast)
+    stored = th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1]      # ke includes the rotation
+    dissipated = th["ce[2]"][-1] + th["ce[5]"][-1] + th["ce[6]"][-1]
+    assert dissipated > 0
+    # as test_contact_law.py: trapezoidal work, closure but for O(F^2 dt^2 / m): 1e-4
+    assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)
+    assert th["ce[2]"][-1] == pytest.approx(th["ce[4]"][-1], rel=1e-3)

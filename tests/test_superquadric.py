@@ -225,6 +225,16 @@ def test_superquadric_ft_over_fn_is_mu_of_v(liggghts_sq, tmp_path, v):
     assert ft / fn == pytest.approx(paper_eq1(v), rel=1e-6)
 
 
+@pytest.mark.parametrize("v", [1e-6, 1e-4, 1e-2])
+def test_superquadric_block_on_block_ft_over_fn_is_mu_of_v(liggghts_sq, tmp_path, v):
+    # a pair contact (block on a moving block) instead of the wall: the same exact Coulomb limit
+    last = thermo_blocks(run_deck(DECKS / "sq_slide_pair.in", tmp_path, {"v": v}, binary=liggghts_sq))[-1]
+    ft, fn = last["hold[1]"][-1], last["hold[2]"][-1]
+    assert fn == pytest.approx(4.0, rel=1e-6)
+    assert ft / fn == pytest.approx(paper_eq1(v), rel=1e-6)
+    assert last["ce[10]"][-1] == 1                                   # one contact: flat on flat
+
+
 def test_superquadric_constant_mu_is_flat(liggghts_sq, tmp_path):
     for v in (1e-7, 1e-4, 1e-1):
         log = run_deck(DECKS / "sq_slide_wall.in", tmp_path / f"v{v}",
@@ -298,3 +308,16 @@ def test_superquadric_incline_energy_budget_closes(liggghts_sq, tmp_path, theta,
     # as test_contact_law.py: trapezoidal work, closure but for O(F^2 dt^2 / m): 1e-4
     assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)
     assert th["ce[2]"][-1] == pytest.approx(th["ce[4]"][-1], rel=1e-3)
+
+
+# ---------------------------------------------------------------------------------------
+# lid pressure through superquadric contacts
+# ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("F_lid", [0.5, 2.0])
+def test_superquadric_lid_load_reaches_the_held_row(liggghts_sq, tmp_path, F_lid):
+    th = thermo_blocks(run_deck(DECKS / "sq_lid.in", tmp_path, {"F_lid": F_lid}, binary=liggghts_sq))[-1]
+    assert th["KinEng"][-1] + th["rke"][-1] < 1e-20                     # at rest
+    # statics: the held row carries every weight and the lid force; at rest only the
+    # residual of the contact springs' equilibrium is left (1e-9 relative)
+    np.testing.assert_allclose(th["load"][-5:], th["expected"][-1], rtol=1e-9)
+    assert th["expected"][-1] > F_lid

@@ -90,7 +90,10 @@ def test_plain_build_key_and_styles_unchanged(liggghts):
     assert (REPO / "engine" / ".current-key").read_text().strip() == plain_key_by_the_original_formula()
     assert (liggghts.resolve().parent / "ENGINE_KEY").read_text().strip() == plain_key_by_the_original_formula()
     out = help_text(liggghts)
-    assert "superquadric" not in out
+    # (stock LIGGGHTS lists the surface model name in every build; the atom style and the
+    # integrator exist only with the flags)
+    assert "superquadric" not in out.split("* Atom styles:")[1].split("* Integrate styles:")[0]
+    assert "nve/superquadric" not in out
     assert "planar/constraint" not in out
     assert not (REPO / "engine" / "src.current" / "fix_planar_constraint.h").exists()
 

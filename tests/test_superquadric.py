@@ -324,3 +324,63 @@ def test_superquadric_lid_load_reaches_the_held_row(liggghts_sq, tmp_path, F_lid
     # residual of the contact springs' equilibrium is left (1e-9 relative)
     np.testing.assert_allclose(th["load"][-5:], th["expected"][-1], rtol=1e-9)
     assert th["expected"][-1] > F_lid
+
+
+# ---------------------------------------------------------------------------------------
+# rocking, and the face contact's moment (rolling_friction face)
+# ---------------------------------------------------------------------------------------
+def sq_rock(binary: Path, tmp_path: Path, rolling: str, **extra) -> tuple:
+    run = tmp_path / rolling
+    log = run_deck(DECKS / "sq_rock.in", run, {"rolling": rolling, **extra}, binary=binary)
+    th = thermo_blocks(log)[-1]
+    frames = dump_frames(run / "rock.txt")
+    t = np.array([s for s, _ in frames], dtype=float) * float(extra.get("dt", 5e-6))
+    wz = np.array([f["omegaz"] for _, f in frames])
+    return th, t, wz
+
+
+def rock_closure(th: dict) -> float:
+    """(stored + dissipated + potential gained - energy at start) / energy at start, at the end."""
+    e0 = th["ke"][0] + th["ce[7]"][0] + th["ce[8]"][0]
+    now = (th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1] + th["ce[2]"][-1] + th["ce[5]"][-1]
+           + th["ce[6]"][-1] - th["wgr"][-1])
+    return (now - e0) / e0
+
+
+def test_single_point_contact_keeps_rocking(liggghts_sq, tmp_path):
+    # the problem: a kicked block on a floor settles into a rocking limit cycle on its rounded
+    # face that nothing dissipates (measured: |wz| ~6e-4 rad/s, period 0.15 s, for seconds)
+    th, t, wz = sq_rock(liggghts_sq, tmp_path, "off")
+    late = t > 0.5
+    assert np.abs(wz[late]).max() > 1e-4
+
+
+def test_face_moment_stops_rocking_and_closes(liggghts_sq, tmp_path):
+    # dt 1e-6: the kick's first corner impact (edge speed 0.07 m/s) needs it for the energy
+    # account (closure -2.5 % at the deck's 5e-6 s, -0.5 % at 1e-6 s, with or without the model)
+    th, t, wz = sq_rock(liggghts_sq, tmp_path, "face", dt=1e-6, t_end=0.2, nout=1000)
+    # the kick (2 rad/s) dies within a few rocking impacts (measured: |wz| < 1e-6 rad/s after
+    # 19 ms at dt 5e-6 s); afterwards the block is at rest
+    late = t > 0.1
+    assert np.abs(wz[late]).max() < 1e-6
+    assert th["ke"][-1] < 1e-15
+    # and flat: no residual tilt held by the face spring (it is a state, not a history)
+    frames = dump_frames(tmp_path / "face" / "rock.txt")
+    phi = abs(math.degrees(2 * math.atan2(frames[-1][1]["quat4"], frames[-1][1]["quat1"])))
+    assert min(phi, abs(phi - 180.0)) < 0.01
+    assert th["ce[5]"][-1] > 0
+    assert abs(rock_closure(th)) < 1e-2
+
+
+def test_face_moment_keeps_incline_physics(liggghts_sq, tmp_path):
+    # sliding at 40 deg with mu 0.7: the face moment holds the tilt (M/k_r instead of the
+    # single point's 0.2 deg rocking), so x = a t^2 / 2 holds more closely than without it
+    theta, mu = 40.0, 0.7
+    th = sq_incline(liggghts_sq, tmp_path, theta, mu_fast=mu, rolling="face")
+    t = th["Time"][-1]
+    a = 9.81 * (math.sin(math.radians(theta)) - mu * math.cos(math.radians(theta)))
+    assert th["x"][-1] == pytest.approx(0.5 * a * t * t, rel=1e-3)
+    assert np.abs(th["phi_deg"]).max() < 0.01
+    stored = th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1]
+    dissipated = th["ce[2]"][-1] + th["ce[5]"][-1] + th["ce[6]"][-1]
+    assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)

@@ -279,7 +279,7 @@ def test_superquadric_block_slides_above_atan_mu_constant(liggghts_sq, tmp_path)
     t = th["Time"][-1]
     a = 9.81 * (math.sin(math.radians(theta)) - mu * math.cos(math.radians(theta)))
     # with -r (n x F) instead of the contact point's arm the block spun to -42 deg in 0.5 s and
-    # Ft/Fn reached -0.3 (docs/superquadric.md); with the arm it tips by a fraction of a degree
+    # Ft/Fn reached -0.3 (docs/superquadric.md); with the arm it tips by < 0.05 deg (measured)
     assert np.abs(th["phi_deg"]).max() < 1.0
     # it rocks about that tilt (the single contact point moves along the rounded face), which
     # modulates Fn and so the friction: 1 % on x and v (measured 3e-3 and 1e-3)
@@ -373,13 +373,16 @@ def test_face_moment_stops_rocking_and_closes(liggghts_sq, tmp_path):
 
 
 def test_face_moment_keeps_incline_physics(liggghts_sq, tmp_path):
-    # sliding at 40 deg with mu 0.7: the face moment holds the tilt (M/k_r instead of the
-    # single point's 0.2 deg rocking), so x = a t^2 / 2 holds more closely than without it
+    # sliding at 40 deg with mu 0.7: the face moment holds the tilt (measured 2e-5 deg, M/k_r,
+    # instead of the single point's rocking of up to 0.05 deg at |wz| 0.23 rad/s), so x = a t^2/2
+    # holds more closely than without it (measured 9e-4 vs 3e-3: what is left is the start, where
+    # the sudden tilt rings the normal spring and so mu Fn); 2e-3
     theta, mu = 40.0, 0.7
     th = sq_incline(liggghts_sq, tmp_path, theta, mu_fast=mu, rolling="face")
     t = th["Time"][-1]
     a = 9.81 * (math.sin(math.radians(theta)) - mu * math.cos(math.radians(theta)))
-    assert th["x"][-1] == pytest.approx(0.5 * a * t * t, rel=1e-3)
+    assert th["x"][-1] == pytest.approx(0.5 * a * t * t, rel=2e-3)
+    assert th["vx"][-1] == pytest.approx(a * t, rel=2e-3)
     assert np.abs(th["phi_deg"]).max() < 0.01
     stored = th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1]
     dissipated = th["ce[2]"][-1] + th["ce[5]"][-1] + th["ce[6]"][-1]

@@ -387,3 +387,22 @@ def test_face_moment_keeps_incline_physics(liggghts_sq, tmp_path):
     stored = th["ke"][-1] + th["ce[7]"][-1] + th["ce[8]"][-1]
     dissipated = th["ce[2]"][-1] + th["ce[5]"][-1] + th["ce[6]"][-1]
     assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)
+
+
+@pytest.mark.parametrize("rolling", ["off", "face"])
+def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling):
+    # 12 blocks dropped in a box (pair and wall contacts), 1 s: the energy account closes either
+    # way; only with the face moment does the pile come to rest
+    log = run_deck(DECKS / "sq_planar.in", tmp_path, {"rolling": rolling, "t_end": 1.0}, binary=liggghts_sq)
+    th = thermo_blocks(log)[1]
+    cols = ["KinEng", "rke", "pe", "ce[1]", "ce[2]", "ce[5]", "ce[6]", "ce[7]", "ce[8]"]
+    total = sum(th[c] for c in cols)
+    put_in = th["pe"][0] - th["pe"][-1] + th["KinEng"][0] + th["rke"][0]
+    # 1 % (the target): landing impacts at ~1 m/s at dt 5e-6 s (measured -0.49 % off,
+    # -0.75 % face; the kicked block above shows the deficit is dt-convergent)
+    assert abs(total[-1] - total[0]) < 1e-2 * put_in
+    ke_end = th["KinEng"][-1] + th["rke"][-1]
+    if rolling == "face":
+        assert ke_end < 1e-20                # measured 3e-27 J
+    else:
+        assert ke_end > 1e-9                 # measured 6.4e-7 J: still jiggling

@@ -67,6 +67,11 @@ class Model:
     pairs: bool = False          # fix contact/energy ... pairs yes (block-pair histogram): -var hist_pairs yes
     shear_tangential: str = ""   # shear with this tangential model on the packing of `tangential`
 
+    @property
+    def pack_as(self) -> str:
+        """Name of the packing this model shears (the packing belongs to its contact-model pair)."""
+        return f"{self.normal}_{self.tangential}".replace("/", "-")
+
     def contact_vars(self) -> list[tuple[str, str]]:
         return [("normal_model", self.normal), ("tangential_model", self.tangential)]
 

@@ -124,6 +124,9 @@ if [ "$mode" = values ]; then
   need recon_max ">=" "$(get recon_min)" "recon_max >= recon_min = $(get recon_min)"
   x=$(get hist_pairs)
   case "$x" in yes|no) ;; *) fail "hist_pairs = $x is not allowed (allowed: yes = also the block-pair histogram, no = sphere contacts only)";; esac
+  x=$(get integrator)
+  case "$x" in planar) ms_style=multisphere/planar;; multisphere) ms_style=multisphere;; *)
+    fail "integrator = $x is not allowed (allowed: planar = fix multisphere/planar, multisphere = stock fix multisphere)";; esac
   x=$(get recon)
   case "$x" in 0|1) ;; *) fail "recon = $x is not allowed (allowed: 0 = shear the packing as it is, 1 = re-consolidate it with this case's friction first)";; esac
   needint check_every 1 "an integer >= 1 (steps)"
@@ -159,7 +162,8 @@ if [ "$mode" = values ]; then
   verdict "shell rm $out
 variable engine_key string $key
 variable check_made string ${made:--}
-variable convert_pack string $convert"
+variable convert_pack string $convert
+variable ms_style string $ms_style"
   exit 0
 fi
 

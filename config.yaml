@@ -155,6 +155,7 @@ engine:
   normal_model: evp            # pair gran normal model: evp (ours) | hooke/stiffness (stock)
   tangential_model: rate_dependent   # tangential model: rate_dependent (ours) | history (stock; constant mu only)
   energy: true                 # define fix contact/energy (energy budget + Fig. 5 histogram; needs our engine)
+  integrator: planar           # rigid-body integrator: planar (fix multisphere/planar, our engine; serial) | multisphere (stock)
   mpi_ranks: 1                 # [-] serial runs; run several at once with --cores N
 
 # --- where every output goes (a diagnostics variant sets its own: config/diagnostics/) ---

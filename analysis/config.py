@@ -395,6 +395,12 @@ def cross_value_errors(config: dict) -> list[str]:
             out.append(f"config key analysis.force_window = {fw!r} is not allowed; allowed: a window lasting at least "
                        f"{MIN_WINDOW_SAMPLES} samples: (end - start) / loading.shear_velocity >= {MIN_WINDOW_SAMPLES} x "
                        f"numerics.timeseries_interval (= {MIN_WINDOW_SAMPLES * ts:g} s)")
+    # (8) fix multisphere/planar runs serial only
+    eng = config.get("engine") or {}
+    ranks = eng.get("mpi_ranks", 1)
+    if eng.get("integrator", schema_default("engine", "integrator")) == "planar" and isinstance(ranks, int) and ranks > 1:
+        out.append(f"config key engine.mpi_ranks = {ranks!r} is not allowed with engine.integrator = 'planar'; "
+                   f"allowed: 1 (fix multisphere/planar is serial), or engine.integrator: multisphere")
     return out
 
 

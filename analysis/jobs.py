@@ -122,7 +122,7 @@ def _g(x) -> str:
 
 def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     """Variables shared by pack.in and shear.in (names from inputs/lib/vars.in, docs/decks.md)."""
-    from .config import box_flange
+    from .config import box_flange, schema_default
 
     b = config["block_sizes"][size]
     m = config["material"]
@@ -148,6 +148,7 @@ def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
         "normal_model": e["normal_model"],
         "tangential_model": e["tangential_model"],
         "energy": int(bool(e["energy"])),
+        "integrator": e.get("integrator", schema_default("engine", "integrator")),
     }
 
 

@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""Benchmark our contact sub-models against stock LIGGGHTS on one packed shear deck.
+"""Benchmark our contact sub-models and rigid-body integrator against stock LIGGGHTS on one packed shear deck.
+
+Default models (interleaved in every repeat): stock (hooke/stiffness + history, stock fix multisphere),
+ours (evp + rate_dependent + fix contact/energy, stock fix multisphere), planar (ours with
+fix multisphere/planar, on ours' packing). Targets (issue 13): ours/stock <= 1.00, planar/stock <= 0.6
+of the mean loop time, peak RSS within 5 % of stock. --callgrind N1 N2: instructions per step instead.
 
 Runs inputs/shear.in twice per repeat in the same invocation, interleaved A B A B ...:
   A  stock : -var normal_model hooke/stiffness -var tangential_model history        -var energy 0
@@ -66,6 +71,7 @@ class Model:
     energy: int
     pairs: bool = False          # fix contact/energy ... pairs yes (block-pair histogram): -var hist_pairs yes
     shear_tangential: str = ""   # shear with this tangential model on the packing of `tangential`
+    integrator: str = "multisphere"   # -var integrator of the shear: multisphere (stock fix) | planar
 
     @property
     def pack_as(self) -> str:
@@ -77,7 +83,8 @@ class Model:
 
     def shear_vars(self) -> list[tuple[str, str]]:
         return (self.contact_vars() + ([("tangential_shear", self.shear_tangential)] if self.shear_tangential else [])
-                + ([("hist_pairs", "yes" if self.pairs else "no")] if self.energy else []))
+                + ([("hist_pairs", "yes" if self.pairs else "no")] if self.energy else [])
+                + [("integrator", self.integrator)])
 
 
 STOCK = Model("stock", "hooke/stiffness + history", "hooke/stiffness", "history", 0)
@@ -86,7 +93,11 @@ PAIRS = Model("pairs", "ours + contact/energy pairs yes", "evp", "rate_dependent
 # rate-and-state with memory, on the same packing as OURS (shear.in converts it to rate_state:
 # inputs/lib/convert_pack.in, a run 0 outside the timed loop); Lishman's law (inputs/lib/vars.in rs_*)
 RS = Model("rs", "evp + rate_state + contact/energy", "evp", "rate_dependent", 1, shear_tangential="rate_state")
-MODELS = {m.key: m for m in (STOCK, OURS, PAIRS, RS)}
+# ours with the planar rigid-body integrator (fix multisphere/planar) on ours' packing
+PLANAR = Model("planar", "ours + fix multisphere/planar", "evp", "rate_dependent", 1, integrator="planar")
+MODELS = {m.key: m for m in (STOCK, OURS, PAIRS, RS, PLANAR)}
+TARGETS = {"ours/stock": 1.00, "planar/stock": 0.6}   # issue 13: loop-time ratios
+RSS_TARGET = 1.05                                      # peak RSS within 5 % of stock
 
 
 @dataclass
@@ -210,7 +221,8 @@ def read_pack_info(pack_dir: Path) -> dict[str, str]:
 
 def ensure_pack(args: argparse.Namespace, model: Model, extra: list[tuple[str, str]]) -> Path:
     pdir = pack_dir_for(args, model, extra)
-    pvars = [("root", str(REPO))] + geometry_vars(args) + model.contact_vars() + extra
+    pvars = ([("root", str(REPO))] + geometry_vars(args) + model.contact_vars() + [("integrator", "multisphere")]
+             + extra)
     meta = {"engine": str(args.engine.resolve()), "vars": [list(v) for v in pvars]}
     meta_file = pdir / "bench_pack.json"
     if (not args.repack and (pdir / "pack.restart").exists() and (pdir / "pack_info.csv").exists()
@@ -322,22 +334,33 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
     print(fmt_row("process wall mean [s]", *(f"{mean(walls(runs[k])):.3f}" for k in keys)))
     print(fmt_row("peak RSS (max over runs)",
                   *(f"{max(r.maxrss_kb for r in runs[k]) / 1024:.1f} MiB" for k in keys)))
+    tput = {k: throughput(runs[k], packs[k]) for k in keys}
+    print(fmt_row("sphere-steps/s per core", *(f"{tput[k][0]:.3g}" for k in keys)))
+    print(fmt_row("block-steps/s per core", *(f"{tput[k][1]:.3g}" for k in keys)))
+    if "stock" in runs:
+        rss0 = max(r.maxrss_kb for r in runs["stock"])
+        print(fmt_row("peak RSS / stock", *(f"{max(r.maxrss_kb for r in runs[k]) / rss0:.3f}"
+                                            + ("" if k == "stock" else
+                                               f" (<= {RSS_TARGET:g}: "
+                                               f"{'MET' if max(r.maxrss_kb for r in runs[k]) <= RSS_TARGET * rss0 else 'NOT MET'})")
+                                            for k in keys)))
     print()
     if len({runs[k][0].timing.steps for k in keys}) > 1:
         print("WARNING: the models ran a different number of steps; compare ms per 1000 steps")
     if len({packs[k].get("nblocks") for k in keys}) > 1:
         print("WARNING: the packings hold a different number of blocks")
     ratios: dict[str, dict[str, float]] = {}
-    pairs = [(a, b) for a, b in (("ours", "stock"), ("rs", "stock"), ("rs", "ours")) if a in runs and b in runs]
+    pairs = [(a, b) for a, b in (("ours", "stock"), ("planar", "stock"), ("planar", "ours"), ("rs", "stock"),
+                                 ("rs", "ours")) if a in runs and b in runs]
     for a, b in pairs:
         rl = mean(loops(runs[a])) / mean(loops(runs[b]))
         rw = mean(walls(runs[a])) / mean(walls(runs[b]))
         # repeat-to-repeat scatter of the ratio (interleaved pairs a_i / b_i)
         per = [x.timing.loop_s / y.timing.loop_s for x, y in zip(runs[a], runs[b])]
         ratios[f"{a}/{b}"] = {"loop": rl, "wall": rw, "per_repeat_loop": per}
+        tgt = args.target if (a, b) == ("ours", "stock") else TARGETS.get(f"{a}/{b}")
         print(f"ratio {a}/{b}, mean loop time    : {rl:.3f}  (per repeat {', '.join(f'{x:.3f}' for x in per)})"
-              + (f"  (target <= {args.target:g}: {'MET' if rl <= args.target else 'NOT MET'})"
-                 if (a, b) == ("ours", "stock") else ""))
+              + (f"  (target <= {tgt:g}: {'MET' if rl <= tgt else 'NOT MET'})" if tgt is not None else ""))
         print(f"ratio {a}/{b}, mean process wall : {rw:.3f}")
     ratio_loop = ratios.get("ours/stock", {}).get("loop", float("nan"))
     ratio_wall = ratios.get("ours/stock", {}).get("wall", float("nan"))
@@ -357,6 +380,66 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
     if PAIRS.key in runs:
         report_pairs(runs)
     return ratio_loop
+
+
+COLLECTED_RE = re.compile(r"Collected : (\d+)")
+
+
+def callgrind_instructions(args: argparse.Namespace, model: Model, pack_dir: Path, nsteps: int,
+                           extra: list[tuple[str, str]]) -> int:
+    """Instructions (callgrind `Collected`) of one shear run of `nsteps` steps (recon 0, t_vramp 0)."""
+    valgrind = shutil.which("valgrind")
+    if not valgrind:
+        raise BenchError("--callgrind needs valgrind (apt-get install valgrind)")
+    rdir = args.workdir / "callgrind" / f"{model.key}_{nsteps}"
+    if rdir.exists():
+        shutil.rmtree(rdir)
+    rdir.mkdir(parents=True)
+    log, screen = rdir / "log.shear", rdir / "screen.shear"
+    d_shear = nsteps * DT * V_SHEAR
+    svars = ([("root", str(REPO))] + geometry_vars(args) + model.shear_vars()
+             + [("energy", str(model.energy)), ("mu", args.mu), ("d_shear", repr(d_shear)), ("recon", "0"),
+                ("t_vramp", "0"), ("pack_dir", str(pack_dir)), ("run_dir", str(rdir))] + extra)
+    cmd = ([valgrind, "--tool=callgrind", f"--callgrind-out-file={rdir / 'callgrind.out'}", str(args.engine),
+            "-in", str(SHEAR_DECK), "-log", str(log)] + var_args(svars))
+    res = run_engine(cmd, screen, REPO)
+    m = COLLECTED_RE.findall(screen.read_text(errors="replace"))
+    if res.returncode != 0 or not m:
+        raise fail(f"callgrind shear ({model.key}, {nsteps} steps)", cmd, res, log, screen,
+                   "engine error" if res.returncode else "no 'Collected :' line from callgrind")
+    return int(m[-1])
+
+
+def run_callgrind(args: argparse.Namespace, models: list[Model], pack_dirs: dict[str, Path],
+                  extra: list[tuple[str, str]]) -> dict[str, float]:
+    n1, n2 = args.callgrind
+    per_step: dict[str, float] = {}
+    for m in models:
+        i1 = callgrind_instructions(args, m, pack_dirs[m.key], n1, extra)
+        i2 = callgrind_instructions(args, m, pack_dirs[m.key], n2, extra)
+        per_step[m.key] = (i2 - i1) / (n2 - n1)
+        print(f"[callgrind] {m.key:6s} {n1} steps: {i1:.4e}, {n2} steps: {i2:.4e} instructions -> "
+              f"{per_step[m.key]:.4e} per step", flush=True)
+    print()
+    print(f"instructions per shear step (callgrind, difference of {n1}- and {n2}-step runs):")
+    for k, v in per_step.items():
+        print(f"  {k:8s} {v:.4e}" + (f"   {k}/stock {v / per_step['stock']:.3f}"
+                                     if "stock" in per_step and k != "stock" else ""))
+    for a, b in (("planar", "ours"),):
+        if a in per_step and b in per_step:
+            print(f"  {a}/{b} {per_step[a] / per_step[b]:.3f}")
+    (args.workdir / "callgrind_results.json").write_text(json.dumps(
+        {"n1": n1, "n2": n2, "per_step": per_step}, indent=1))
+    return per_step
+
+
+def throughput(rs: list[ShearRun], pack: dict[str, str]) -> tuple[float, float]:
+    """(sphere-steps, block-steps) per second of loop time and per core (MPI rank) of a model's runs.
+    Spheres counted: all atoms of the packing (blocks' spheres; the lid is not in nspheres)."""
+    steps = sum(r.timing.steps for r in rs)
+    core_s = sum(r.timing.loop_s * max(1, r.timing.procs) for r in rs)
+    ns, nb = float(pack.get("nspheres", "nan")), float(pack.get("nblocks", "nan"))
+    return steps * ns / core_s, steps * nb / core_s
 
 
 def report_pairs(runs: dict[str, list[ShearRun]]) -> None:
@@ -398,17 +481,24 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--repack", action="store_true", help="ignore cached packings")
     p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="extra -var for both decks and both models (part of the packing cache key)")
-    p.add_argument("--target", type=float, default=1.05, help="target ratio ours/stock")
-    p.add_argument("--models", default="stock,ours,rs",
+    p.add_argument("--target", type=float, default=TARGETS["ours/stock"], help="target ratio ours/stock")
+    p.add_argument("--models", default="stock,ours,planar",
                    help="comma-separated models, interleaved in this order: stock (hooke/stiffness + history), "
                         "ours (evp + rate_dependent, sphere-contact histogram only), pairs (ours + the block-pair histogram, "
-                         "as the campaign runs), rs (evp + rate_state on ours' packing)")
+                         "as the campaign runs), rs (evp + rate_state on ours' packing), planar (ours with fix "
+                         "multisphere/planar on ours' packing); all but planar use stock fix multisphere")
     p.add_argument("--strict", action="store_true", help="exit status 3 if the target is not met")
+    p.add_argument("--callgrind", nargs=2, type=int, metavar=("N1", "N2"), default=None,
+                   help="instead of timed runs: instructions per shear step of every model under valgrind "
+                        "callgrind, (I(N2) - I(N1)) / (N2 - N1) from two runs of N1 and N2 steps (no "
+                        "re-consolidation, no speed ramp), so set-up cancels; load-independent")
     p.add_argument("--pairs", action="store_true",
                    help="also run ours with `pairs yes` (block-pair histogram) in every repeat")
     args = p.parse_args(argv)
     if args.repeats < 1:
         p.error("--repeats must be >= 1")
+    if args.callgrind and not 0 < args.callgrind[0] < args.callgrind[1]:
+        p.error(f"--callgrind {args.callgrind[0]} {args.callgrind[1]}: allowed 0 < N1 < N2 (steps)")
     if not 1 <= args.seed <= 500:
         p.error("--seed must be 1..500 (inputs/lib/seeds.in)")
     if args.L <= 0 or args.H <= 0 or args.d_shear <= 0:
@@ -419,7 +509,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         print("note: --mu ratedep/custom is not constant friction; stock 'history' uses mu_slow only, "
               "so the two runs are not the same physics", file=sys.stderr)
     reserved = {"root", "size", "seed", "L", "H", "normal_model", "tangential_model", "tangential_shear", "energy", "mu",
-                "d_shear", "pack_dir", "run_dir"}
+                "d_shear", "pack_dir", "run_dir", "integrator"}
     bad = [n for n, _ in args.var if n in reserved]
     if bad:
         p.error(f"--var {bad[0]}: set by the benchmark (use its own option)")
@@ -457,6 +547,9 @@ def main(argv: list[str] | None = None) -> int:
                 made[k] = ensure_pack(args, m, extra)
             pack_dirs[m.key] = made[k]
         packs = {k: read_pack_info(d) for k, d in pack_dirs.items()}
+        if args.callgrind:
+            run_callgrind(args, models, pack_dirs, extra)
+            return 0
         load0 = os.getloadavg()[0]
         runs: dict[str, list[ShearRun]] = {m.key: [] for m in models}
         total = args.repeats * len(models)

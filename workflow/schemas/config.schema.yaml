@@ -228,6 +228,11 @@ properties:
       normal_model: {type: string, enum: [evp, hooke/stiffness, hertz/stiffness]}
       tangential_model: {type: string, enum: [rate_dependent, history]}
       energy: {type: boolean}
+      integrator:
+        type: string
+        enum: [planar, multisphere]
+        default: planar
+        description: "rigid-body integrator of the decks (-var integrator): planar = fix multisphere/planar (our engine, serial, bitwise the stock result, docs/commands/fix_multisphere_planar.md), multisphere = stock fix multisphere"
       mpi_ranks: {type: integer, minimum: 1}
     additionalProperties: false
   results:

@@ -3,7 +3,8 @@
 Engine binary: $ICESHEAR_LIGGGHTS or <repo>/bin/liggghts.  Contact model: $ICESHEAR_NORMAL_MODEL /
 $ICESHEAR_TANGENTIAL_MODEL / $ICESHEAR_ENERGY (defaults: the deck defaults, our evp + rate_dependent with
 fix contact/energy).  Stock LIGGGHTS: ICESHEAR_LIGGGHTS=/usr/bin/liggghts ICESHEAR_NORMAL_MODEL=hooke/stiffness
-ICESHEAR_TANGENTIAL_MODEL=history ICESHEAR_ENERGY=0.
+ICESHEAR_TANGENTIAL_MODEL=history ICESHEAR_ENERGY=0 ICESHEAR_INTEGRATOR=multisphere (the deck default, planar, is
+our fix multisphere/planar).
 
 CI box: L = 0.2 m, H = 0.13 m, small blocks (2x4 spheres), ~34 blocks; pack ~5 s, shear (3 s simulated)
 ~20 s wall on one core.  The whole module takes ~1.5 min; the time-step test is marked slow.
@@ -28,6 +29,8 @@ if os.environ.get("ICESHEAR_TANGENTIAL_MODEL"):
     MODEL += ["-var", "tangential_model", os.environ["ICESHEAR_TANGENTIAL_MODEL"]]
 if os.environ.get("ICESHEAR_ENERGY"):
     MODEL += ["-var", "energy", os.environ["ICESHEAR_ENERGY"]]
+if os.environ.get("ICESHEAR_INTEGRATOR"):
+    MODEL += ["-var", "integrator", os.environ["ICESHEAR_INTEGRATOR"]]
 SIGMA_N = 5760.0
 T_RAMP = 0.05          # deck default t_vramp [s]
 pytestmark = pytest.mark.engine

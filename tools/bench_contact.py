@@ -105,6 +105,7 @@ class ProcResult:
     returncode: int
     wall_s: float
     maxrss_kb: int
+    cpu_s: float = 0.0   # user + system CPU time of the child (less sensitive to machine load than wall)
 
 
 @dataclass
@@ -124,6 +125,7 @@ class ShearRun:
     wall_s: float
     maxrss_kb: int
     log: Path
+    cpu_s: float = 0.0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -156,7 +158,8 @@ def run_engine(cmd: list[str], screen: Path, cwd: Path) -> ProcResult:
         wall = time.perf_counter() - t0
     rc = os.waitstatus_to_exitcode(status)
     proc.returncode = rc  # reaped by wait4; tell Popen
-    return ProcResult(rc, wall, int(usage.ru_maxrss))  # ru_maxrss: kB on Linux
+    return ProcResult(rc, wall, int(usage.ru_maxrss),  # ru_maxrss: kB on Linux
+                      usage.ru_utime + usage.ru_stime)
 
 
 def tail(path: Path, n: int = 30) -> str:
@@ -264,7 +267,7 @@ def shear_once(args: argparse.Namespace, model: Model, pack_dir: Path, rep: int,
     if timing.n_loops == 0 or timing.steps == 0:
         raise fail(f"shear ({model.key}, repeat {rep})", cmd, res, log, screen,
                    "no 'Loop time of ... for N steps' line in the log")
-    return ShearRun(model.key, rep, timing, res.wall_s, res.maxrss_kb, log)
+    return ShearRun(model.key, rep, timing, res.wall_s, res.maxrss_kb, log, res.cpu_s)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -332,6 +335,8 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
                   *(col(k, lambda rs: ", ".join(f"{x:.3f}" for x in walls(rs)))
                     for k in keys)))
     print(fmt_row("process wall mean [s]", *(f"{mean(walls(runs[k])):.3f}" for k in keys)))
+    print(fmt_row("process CPU time per run [s]",
+                  *(col(k, lambda rs: ", ".join(f"{r.cpu_s:.3f}" for r in rs)) for k in keys)))
     print(fmt_row("peak RSS (max over runs)",
                   *(f"{max(r.maxrss_kb for r in runs[k]) / 1024:.1f} MiB" for k in keys)))
     tput = {k: throughput(runs[k], packs[k]) for k in keys}
@@ -362,6 +367,9 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
         print(f"ratio {a}/{b}, mean loop time    : {rl:.3f}  (per repeat {', '.join(f'{x:.3f}' for x in per)})"
               + (f"  (target <= {tgt:g}: {'MET' if rl <= tgt else 'NOT MET'})" if tgt is not None else ""))
         print(f"ratio {a}/{b}, mean process wall : {rw:.3f}")
+        rc = mean([r.cpu_s for r in runs[a]]) / mean([r.cpu_s for r in runs[b]])
+        ratios[f"{a}/{b}"]["cpu"] = rc
+        print(f"ratio {a}/{b}, mean process CPU  : {rc:.3f}")
     ratio_loop = ratios.get("ours/stock", {}).get("loop", float("nan"))
     ratio_wall = ratios.get("ours/stock", {}).get("wall", float("nan"))
     ok = ratio_loop <= args.target
@@ -371,7 +379,8 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
                      "d_shear": args.d_shear, "repeats": args.repeats, "engine": str(args.engine)},
         "load_avg_before_after": load,
         "runs": [{"model": r.model, "rep": r.rep, "steps": r.timing.steps, "loop_s": r.timing.loop_s,
-                  "breakdown_s": r.timing.breakdown_s, "wall_s": r.wall_s, "maxrss_kb": r.maxrss_kb,
+                  "breakdown_s": r.timing.breakdown_s, "wall_s": r.wall_s, "cpu_s": r.cpu_s,
+                  "maxrss_kb": r.maxrss_kb,
                   "log": str(r.log)} for k in keys for r in runs[k]],
         "ratio_loop": ratio_loop, "ratio_wall": ratio_wall, "target": args.target, "met": ok,
         "ratios": ratios,

@@ -342,6 +342,9 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
     tput = {k: throughput(runs[k], packs[k]) for k in keys}
     print(fmt_row("sphere-steps/s per core", *(f"{tput[k][0]:.3g}" for k in keys)))
     print(fmt_row("block-steps/s per core", *(f"{tput[k][1]:.3g}" for k in keys)))
+    cpu_tput = {k: cpu_throughput(runs[k], packs[k]) for k in keys}
+    print(fmt_row("sphere-steps per CPU second", *(f"{cpu_tput[k][0]:.3g}" for k in keys)))
+    print(fmt_row("block-steps per CPU second", *(f"{cpu_tput[k][1]:.3g}" for k in keys)))
     if "stock" in runs:
         rss0 = max(r.maxrss_kb for r in runs["stock"])
         print(fmt_row("peak RSS / stock", *(f"{max(r.maxrss_kb for r in runs[k]) / rss0:.3f}"
@@ -471,6 +474,15 @@ def throughput(rs: list[ShearRun], pack: dict[str, str]) -> tuple[float, float]:
     core_s = sum(r.timing.loop_s * max(1, r.timing.procs) for r in rs)
     ns, nb = float(pack.get("nspheres", "nan")), float(pack.get("nblocks", "nan"))
     return steps * ns / core_s, steps * nb / core_s
+
+
+def cpu_throughput(rs: list[ShearRun], pack: dict[str, str]) -> tuple[float, float]:
+    """As throughput(), per second of process CPU time (start-up and I/O included): on a loaded
+    machine the loop's wall time counts the time the engine waited for a core."""
+    steps = sum(r.timing.steps for r in rs)
+    cpu = sum(r.cpu_s for r in rs)
+    ns, nb = float(pack.get("nspheres", "nan")), float(pack.get("nblocks", "nan"))
+    return steps * ns / cpu, steps * nb / cpu
 
 
 def report_pairs(runs: dict[str, list[ShearRun]]) -> None:

@@ -114,6 +114,9 @@ if [ "$mode" = values ]; then
   [ "$ts" = "$tm" ] || convert=1
   x=$(get energy)
   case "$x" in 0|1) ;; *) fail "energy = $x is not allowed (allowed: 0 = no fix contact/energy, 1 = fix contact/energy)";; esac
+  x=$(get integrator)
+  case "$x" in planar) ms_style=multisphere/planar;; multisphere) ms_style=multisphere;; *)
+    fail "integrator = $x is not allowed (allowed: planar = fix multisphere/planar, multisphere = stock fix multisphere)";; esac
   # numbers that must be positive (or non-negative) and their relations
   for n in L H y_split phi_est ins_factor sigma_n rho g dt kn_pa kt_pa plastic_pa v_low v_high flange zwall \
            ke_block settle_max t_ramp consol_max v_shear d_shear ts_dt dump_dt ckpt_dt thermo_dt; do
@@ -124,9 +127,6 @@ if [ "$mode" = values ]; then
   need recon_max ">=" "$(get recon_min)" "recon_max >= recon_min = $(get recon_min)"
   x=$(get hist_pairs)
   case "$x" in yes|no) ;; *) fail "hist_pairs = $x is not allowed (allowed: yes = also the block-pair histogram, no = sphere contacts only)";; esac
-  x=$(get integrator)
-  case "$x" in planar) ms_style=multisphere/planar;; multisphere) ms_style=multisphere;; *)
-    fail "integrator = $x is not allowed (allowed: planar = fix multisphere/planar, multisphere = stock fix multisphere)";; esac
   x=$(get recon)
   case "$x" in 0|1) ;; *) fail "recon = $x is not allowed (allowed: 0 = shear the packing as it is, 1 = re-consolidate it with this case's friction first)";; esac
   needint check_every 1 "an integer >= 1 (steps)"

@@ -31,9 +31,9 @@ def cmd_templates(a) -> int:
         cmd = [sys.executable, a.tool, "--size", a.size, "--n", str(a.n), "--ratio", str(a.ratio), "--out", str(tmp)]
         if a.thickness:
             cmd += ["--thickness", str(a.thickness)]
-        for flag in ("width", "height", "density", "orientations"):
+        for flag in ("width", "height", "density", "orientations", "layout", "corner_radius"):
             if getattr(a, flag) is not None:
-                cmd += [f"--{flag}", str(getattr(a, flag))]
+                cmd += [f"--{flag.replace('_', '-')}", str(getattr(a, flag))]
         subprocess.check_call(cmd)
         made = [p for p in tmp.iterdir() if p.is_dir()]
         if len(made) != 1:
@@ -180,6 +180,9 @@ def main(argv=None) -> int:
     s.add_argument("--height", type=float, default=None, help="long side [m] (config block_sizes.<size>.height)")
     s.add_argument("--density", type=float, default=None, help="[kg/m3] (config material.density)")
     s.add_argument("--orientations", type=int, default=None, help="(config block_sizes.<size>.orientations)")
+    s.add_argument("--layout", default=None, help="grid | perimeter (config block_sizes.<size>.layout)")
+    s.add_argument("--corner-radius", dest="corner_radius", type=float, default=None,
+                   help="[m] (config block_sizes.<size>.corner_radius)")
     s.add_argument("--out", required=True)
     s.set_defaults(func=cmd_templates)
 

@@ -176,6 +176,15 @@ def block_orientations(config: dict, size: str) -> int:
     return int(v if v is not None else _resolve("#/definitions/size")["properties"]["orientations"]["default"])
 
 
+def block_layout(config: dict, size: str) -> dict:
+    """Sphere layout of a block size's clump: dict(layout, corner_radius) from block_sizes.<size>
+    (defaults grid, 0 = the grid's radius; analysis/templates.py)."""
+    b = config["block_sizes"][size] or {}
+    props = _resolve("#/definitions/size")["properties"]
+    return {"layout": str(b.get("layout") or props["layout"]["default"]),
+            "corner_radius": float(b.get("corner_radius") or props["corner_radius"]["default"])}
+
+
 def box_flange(config: dict) -> float:
     """Flange width of the shear box [m] (box.flange; inputs/lib/walls.in)."""
     return float(_get(config, "box", "flange"))
@@ -187,7 +196,7 @@ def block_geometry(config: dict, size: str) -> dict:
     b = config["block_sizes"][size]
     bp = block_props(float(b["width"]), float(b["height"]), int(b["resolution"]),
                                       float(b["ratio"]), float(config["box"].get("thickness") or 0.0),
-                                      float(config["material"]["density"]))
+                                      float(config["material"]["density"]), **block_layout(config, size))
     bp.pop("pts")
     return bp
 

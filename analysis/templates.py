@@ -21,6 +21,20 @@ touching, 2 = each sphere reaches its neighbour's centre):
     s_a = a / (n - 1 + ratio),   d = ratio * s_a,
     m   = max(2, ceil((b - d) / s_a) + 1),   s_b = (b - d) / (m - 1).
 
+Smoother clumps (``--layout perimeter``): spheres on the block's perimeter only (mass and inertia
+are given explicitly, so the interior need not be filled), of diameter ``d = 2 x --corner-radius``
+(default: the grid's ``d`` for ``n`` and ``ratio``) at a spacing of at most ``d / ratio`` along each
+side, the end spheres tangent to the rectangle's corners.  With ``n = 2`` and no corner radius the
+perimeter layout is the grid layout, sphere for sphere.  A higher ``--ratio`` lowers the bumps, a
+smaller ``--corner-radius`` sharpens the corners; both add spheres.
+
+Shape of a template (analytic, :func:`shape_metrics`; printed and written to ``shape.txt``): area of
+the outline (the sphere union with its interior filled) against the rectangle, corner radius and
+rounding, scallop (notch) depth of the faces, the **bump height** and **nesting angle** a sphere of
+the same diameter meets sliding along a face (centre-line excursion ``d - sqrt(d^2 - s^2/4)`` and
+contact-normal tilt ``asin(s / 2d)`` for sphere spacing ``s``; tan of the angle is the peak of the
+Ft/Fn modulation of one sphere pair), and the sphere count.
+
 The out-of-plane thickness defaults to ``d`` (the sphere diameter), so mass = rho * a * b * d
 (rho = 917 kg/m3 unless ``--density``).
 
@@ -35,6 +49,7 @@ Usage::
     .venv/bin/python tools/make_templates.py --size small --n 2 3 4 --ratio 1.5
     .venv/bin/python tools/make_templates.py --size tiny --width 0.01 --height 0.015 --orientations 6
     .venv/bin/python tools/make_templates.py --report             # print shape-error table only
+    .venv/bin/python tools/make_templates.py --size large --layout perimeter --corner-radius 0.005 --ratio 4
 """
 import argparse
 import math
@@ -45,6 +60,7 @@ import numpy as np
 
 SIZES = {"small": (0.02, 0.03), "large": (0.04, 0.06)}   # presets: (short side a, long side b) [m]
 RHO_ICE = 917.0      # default density [kg/m3]
+LAYOUTS = ("grid", "perimeter")   # sphere layouts (module docstring)
 NROT = 12            # default number of orientations (also the maximum: see the module docstring)
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -66,17 +82,84 @@ def grid(a, b, n, ratio):
     return np.column_stack([X.ravel(), Y.ravel()]), d, n, m
 
 
-def block_props(a, b, n, ratio, thickness=0.0, rho=RHO_ICE):
+def side_spacing(length, d, ratio):
+    """Sphere centres along one side of ``length`` for spheres of diameter ``d`` at a spacing of at most
+    ``d / ratio``, the end spheres tangent to the side's ends: (centres, count, spacing)."""
+    span = length - d
+    if span <= 1e-12 * length:
+        return np.zeros(1), 1, 0.0
+    k = max(2, int(math.ceil(span / (d / ratio) - 1e-9)) + 1)
+    sp = span / (k - 1)
+    return -length / 2 + d / 2 + sp * np.arange(k), k, sp
+
+
+def perimeter(a, b, d, ratio):
+    """Sphere centres (k x 2) of the perimeter layout: the boundary nodes of the grid of
+    :func:`side_spacing` rows (short side a along y) and columns (long side b along x), row by row."""
+    if not 0 < d <= a * (1 + 1e-12):
+        raise ValueError(f"sphere diameter {d:g} m is not allowed; allowed: 0 < d <= the short side {a:g} m "
+                         "(corner radius <= half the short side)")
+    xs, m, _ = side_spacing(b, d, ratio)
+    ys, n, _ = side_spacing(a, d, ratio)
+    pts = [(x, y) for i, y in enumerate(ys) for j, x in enumerate(xs)
+           if i in (0, n - 1) or j in (0, m - 1)]
+    return np.array(pts, dtype=float), n, m
+
+
+def block_props(a, b, n, ratio, thickness=0.0, rho=RHO_ICE, layout="grid", corner_radius=0.0):
     """Geometry and mass of one block template: the one definition used here and by the config checks
-    (analysis/config.py). Returns dict(pts, d, n, m, nsph, t, mass, rbound, area); ``thickness`` 0 = d."""
+    (analysis/config.py). Returns dict(pts, d, n, m, nsph, t, mass, rbound, area, s_a, s_b, layout);
+    n, m = spheres along the short / long side, s_a, s_b their spacings; ``thickness`` 0 = d.
+    ``layout`` grid | perimeter; ``corner_radius`` [m] (perimeter only; 0 = the grid's d / 2)."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"layout = {layout!r} is not allowed; allowed: {', '.join(LAYOUTS)}")
+    if ratio < 1:
+        raise ValueError(f"ratio = {ratio!r} is not allowed; allowed: ratio >= 1 (sphere diameter / spacing)")
+    if corner_radius < 0 or (corner_radius and layout != "perimeter"):
+        raise ValueError(f"corner_radius = {corner_radius!r} is not allowed; allowed: 0 (the grid's), or > 0 "
+                         "with layout perimeter")
     pts, d, n, m = grid(a, b, n, ratio)
+    if layout == "perimeter":
+        d = 2.0 * corner_radius if corner_radius else d
+        pts, n, m = perimeter(a, b, d, ratio)
+    s_a = (a - d) / (n - 1) if n > 1 else 0.0
+    s_b = (b - d) / (m - 1) if m > 1 else 0.0
     t = thickness if thickness else d
-    return dict(pts=pts, d=d, n=n, m=m, nsph=n * m, t=t, mass=rho * a * b * t,
-                rbound=math.hypot(b / 2, a / 2), area=a * b)
+    return dict(pts=pts, d=d, n=n, m=m, nsph=len(pts), t=t, mass=rho * a * b * t,
+                rbound=math.hypot(b / 2, a / 2), area=a * b, s_a=s_a, s_b=s_b, layout=layout)
+
+
+def _gap_area(s, r):
+    """Area between a face (the line tangent to a row of circles of radius r) and two neighbouring
+    circles whose centres are s apart (s <= 2 r): s r - (s/2) sqrt(r^2 - s^2/4) - r^2 asin(s / 2r)."""
+    return s * r - 0.5 * s * math.sqrt(max(r * r - s * s / 4.0, 0.0)) - r * r * math.asin(min(s / (2 * r), 1.0))
+
+
+def shape_metrics(a, b, d, n, m, s_a, s_b):
+    """Analytic shape of a template whose outline is a rectangle of sphere rows (n along the short side a,
+    spacing s_a; m along the long side b, spacing s_b; diameter d; corner spheres tangent to two sides).
+
+    area_outline = a b - (4 - pi) r^2 - 2 (m - 1) gap(s_b) - 2 (n - 1) gap(s_a), r = d / 2 (the sphere
+    union with its interior filled; exact for s <= d); corner_rounding = (sqrt 2 - 1) r (rectangle
+    corner to the outline along the diagonal); notch = r - sqrt(r^2 - s^2/4) (scallop depth of a face);
+    bump = d - sqrt(d^2 - s^2/4) (excursion of a sphere of diameter d sliding over the face's spheres,
+    centre line); nesting = asin(s / 2d) (tilt of that sphere's contact normal in a notch)."""
+    r = d / 2.0
+    area = a * b - (4.0 - math.pi) * r * r - 2 * (m - 1) * _gap_area(s_b, r) - 2 * (n - 1) * _gap_area(s_a, r)
+    out = dict(area_outline=area, area_error=area / (a * b) - 1.0, corner_radius=r,
+               corner_rounding=(math.sqrt(2.0) - 1.0) * r, nsph=None)
+    for side, s in (("long", s_b), ("short", s_a)):
+        out[f"spacing_{side}"] = s
+        out[f"notch_{side}"] = r - math.sqrt(max(r * r - s * s / 4.0, 0.0))
+        out[f"bump_{side}"] = d - math.sqrt(max(d * d - s * s / 4.0, 0.0))
+        out[f"nesting_deg_{side}"] = math.degrees(math.asin(min(s / (2.0 * d), 1.0)))
+    return out
 
 
 def shape_error(a, b, pts, d, res=2000):
-    """Area of the sphere union (in-plane cross-section) vs the rectangle, and corner rounding."""
+    """Area of the outline (sphere union, in-plane cross-section, with the interior between the sphere
+    centres filled: a perimeter layout is hollow) vs the rectangle, by rasterising; corner rounding;
+    the deepest edge notch. The analytic values are :func:`shape_metrics`'."""
     r = d / 2
     xs = np.linspace(-b / 2, b / 2, res)
     ys = np.linspace(-a / 2, a / 2, int(res * a / b))
@@ -84,6 +167,7 @@ def shape_error(a, b, pts, d, res=2000):
     inside = np.zeros_like(X, dtype=bool)
     for (px, py) in pts:
         inside |= (X - px) ** 2 + (Y - py) ** 2 <= r * r
+    inside |= (np.abs(X) <= b / 2 - r) & (np.abs(Y) <= a / 2 - r)
     area_union = inside.mean() * a * b
     corner = (math.sqrt(2) - 1) * r       # corner to union boundary along the diagonal
     # scallop (notch) depth between two neighbours on an edge
@@ -91,6 +175,18 @@ def shape_error(a, b, pts, d, res=2000):
                 np.diff(np.unique(np.round(pts[:, 1], 12))).max() if len(np.unique(pts[:, 1])) > 1 else 0)
     notch = r - math.sqrt(max(r * r - (s_max / 2) ** 2, 0.0))
     return area_union, corner, notch
+
+
+def shape_line(name, bp, sm):
+    """The second line of shape.txt: the analytic shape of a template (:func:`shape_metrics`)."""
+    return (f"{name}: layout {bp['layout']}, {bp['nsph']} spheres ({bp['n']} x {bp['m']} rows), corner radius "
+            f"{sm['corner_radius'] * 1e3:.3f} mm; analytic outline area error {100 * sm['area_error']:+.2f} %; "
+            f"bump height long/short side {sm['bump_long'] * 1e3:.3f}/{sm['bump_short'] * 1e3:.3f} mm "
+            f"(spacing {sm['spacing_long'] * 1e3:.3f}/{sm['spacing_short'] * 1e3:.3f} mm, notch "
+            f"{sm['notch_long'] * 1e3:.3f}/{sm['notch_short'] * 1e3:.3f} mm); nesting angle "
+            f"{sm['nesting_deg_long']:.2f}/{sm['nesting_deg_short']:.2f} deg "
+            f"(tan {math.tan(math.radians(sm['nesting_deg_long'])):.3f}/"
+            f"{math.tan(math.radians(sm['nesting_deg_short'])):.3f})")
 
 
 def inertia(a, b, t, m, theta):
@@ -106,7 +202,7 @@ def inertia(a, b, t, m, theta):
 
 
 def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, height=None, rho=RHO_ICE,
-                orientations=NROT):
+                orientations=NROT, layout="grid", corner_radius=0.0):
     """Write one template folder ``<outroot>/<size>_n<n>_r<ratio>``. ``width``/``height`` (short/long
     side [m]) default to the preset of ``size``; ``orientations`` N <= 12 at 180/N degree steps."""
     if width is None or height is None:
@@ -123,10 +219,19 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
     if not 1 <= nrot <= NROT:
         raise SystemExit(f"make_templates: orientations = {nrot} not allowed; allowed: 1..{NROT}")
     drot = 180.0 / nrot
-    bp = block_props(a, b, n, ratio, thickness, rho)
-    pts, d, n, m, t, mass = bp["pts"], bp["d"], bp["n"], bp["m"], bp["t"], bp["mass"]
+    try:
+        bp = block_props(a, b, n, ratio, thickness, rho, layout, corner_radius)
+    except ValueError as e:
+        raise SystemExit(f"make_templates: {e}")
+    pts, d, t, mass, nsph = bp["pts"], bp["d"], bp["t"], bp["mass"], bp["nsph"]
     area_u, corner, notch = shape_error(a, b, pts, d)
-    name = f"{size}_n{n}_r{ratio:g}"
+    sm = shape_metrics(a, b, d, bp["n"], bp["m"], bp["s_a"], bp["s_b"])
+    sm["nsph"] = nsph
+    if layout == "grid":
+        name = f"{size}_n{n}_r{ratio:g}"
+        m = bp["m"]
+    else:
+        name = f"{size}_p" + (f"c{corner_radius * 1e3:g}mm" if corner_radius else f"{n}") + f"_r{ratio:g}"
     out = os.path.join(outroot, name)
     os.makedirs(out, exist_ok=True)
     rbound = bp["rbound"]
@@ -139,9 +244,13 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
         flags += f" --density {rho:g}"
     if nrot != NROT:
         flags += f" --orientations {nrot}"
+    if layout != "grid":
+        flags += f" --layout {layout}" + (f" --corner-radius {corner_radius:g}" if corner_radius else "")
     lines_in = [
         f"# generated by tools/make_templates.py {flags}",
-        f"# block {b:g} x {a:g} m, {n} x {m} = {n * m} spheres of d = {d:.6g} m, thickness {t:.6g} m,",
+        (f"# block {b:g} x {a:g} m, {n} x {m} = {n * m} spheres of d = {d:.6g} m, thickness {t:.6g} m," if layout == "grid"
+         else f"# block {b:g} x {a:g} m, {nsph} spheres of d = {d:.6g} m on the perimeter ({bp['n']} x {bp['m']} rows), "
+              f"thickness {t:.6g} m,"),
         f"# mass {mass:.6g} kg (rho {rho:g} x area x thickness), {nrot} orientations at {drot:g} deg.",
         f"# needs: variables tdir (this directory), tmpl_seed_1..{nrot}, dist_seed (inputs/lib/seeds.in) (run seed: orientations); atom type 1.",
     ]
@@ -156,7 +265,7 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
         I = inertia(a, b, t, mass, th)
         lines_in.append(
             f"fix pts{k + 1} all particletemplate/multisphere ${{tmpl_seed_{k + 1}}} atom_type 1 "
-            f"density constant {rho:g} nspheres {n * m} ntry 100000 "
+            f"density constant {rho:g} nspheres {nsph} ntry 100000 "
             f"spheres file ${{tdir}}/rot{k:02d}.txt scale 1.0 type {k + 1} "
             f"mass {mass:.10e} inertia_tensor {I[0, 0]:.10e} {I[0, 1]:.10e} {I[0, 2]:.10e} "
             f"{I[1, 1]:.10e} {I[1, 2]:.10e} {I[2, 2]:.10e} use_density "
@@ -173,18 +282,21 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
         f.write(f"variable blk_d equal {d:.10g}     # sphere diameter [m]\n")
         f.write(f"variable blk_t equal {t:.10g}     # out-of-plane thickness [m]\n")
         f.write(f"variable blk_mass equal {mass:.10g}  # block mass [kg]\n")
-        f.write(f"variable blk_nsph equal {n * m}    # spheres per block\n")
+        f.write(f"variable blk_nsph equal {nsph}    # spheres per block\n")
         f.write(f"variable blk_rbound equal {rbound:.10g}  # bounding radius [m]\n")
         f.write(f"variable blk_area equal {a * b:.10g}  # true area [m2]\n")
-    txt = (f"{name}: {n}x{m}={n * m} spheres, d={d * 1e3:.3f} mm, t={t * 1e3:.3f} mm, mass={mass * 1e3:.4f} g; "
+    txt = (f"{name}: {bp['n']}x{bp['m']}={bp['n'] * bp['m']} spheres," if layout == "grid" else
+           f"{name}: {nsph} spheres on the perimeter,") + (f" d={d * 1e3:.3f} mm, t={t * 1e3:.3f} mm, mass={mass * 1e3:.4f} g; "
            f"union area {area_u * 1e4:.4f} cm2 vs {a * b * 1e4:.4f} cm2 ({100 * (area_u / (a * b) - 1):+.2f} %), "
            f"corner rounding {corner * 1e3:.3f} mm, edge notch depth {notch * 1e3:.3f} mm")
+    txt2 = shape_line(name, bp, sm)
     with open(os.path.join(out, "shape.txt"), "w") as f:
-        f.write(txt + "\n")
+        f.write(txt + "\n" + txt2 + "\n")
     if not quiet:
         print(txt)
-    return dict(name=name, n=n, m=m, d=d, t=t, mass=mass, area_union=area_u, area=a * b,
-                corner=corner, notch=notch)
+        print(txt2)
+    return dict(name=name, n=bp["n"], m=bp["m"], d=d, t=t, mass=mass, area_union=area_u, area=a * b,
+                corner=corner, notch=notch, nsph=nsph, shape=sm)
 
 
 def main(argv=None):
@@ -199,12 +311,17 @@ def main(argv=None):
     p.add_argument("--n", nargs="+", type=int, default=[2], help="spheres along the short side")
     p.add_argument("--ratio", type=float, default=2.0, help="sphere diameter / spacing (>= 1)")
     p.add_argument("--thickness", type=float, default=0.0, help="out-of-plane thickness [m] (0 = d)")
+    p.add_argument("--layout", choices=LAYOUTS, default="grid",
+                   help="grid: n x m spheres filling the block; perimeter: spheres on the perimeter only")
+    p.add_argument("--corner-radius", type=float, default=0.0,
+                   help="perimeter layout: sphere radius = corner radius [m] (0 = the grid's d / 2)")
     p.add_argument("--out", default=os.path.join(ROOT, "inputs", "templates"))
     p.add_argument("--report", action="store_true", help="print the shape table, write nothing")
     args = p.parse_args(argv)
     if (args.width is not None or args.height is not None) and len(args.size) != 1:
         p.error("--width/--height describe one size: give exactly one --size")
-    kw = dict(width=args.width, height=args.height, rho=args.density, orientations=args.orientations)
+    kw = dict(width=args.width, height=args.height, rho=args.density, orientations=args.orientations,
+              layout=args.layout, corner_radius=args.corner_radius)
 
     def write_all(outroot):
         for s in args.size:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from analysis.config import ConfigError, block_geometry, block_orientations, check_config, specimen_selection
+from analysis.config import ConfigError, block_geometry, block_layout, block_orientations, check_config, specimen_selection
 from analysis.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------

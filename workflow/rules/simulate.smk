@@ -17,6 +17,8 @@ rule templates:
         width=lambda wc: config["block_sizes"][wc.size]["width"],
         height=lambda wc: config["block_sizes"][wc.size]["height"],
         orientations=lambda wc: block_orientations(config, wc.size),
+        layout=lambda wc: block_layout(config, wc.size)["layout"],
+        corner_radius=lambda wc: block_layout(config, wc.size)["corner_radius"],
         density=config["material"]["density"],
         thickness=config["box"]["thickness"],
         out=lambda wc, output: str(Path(output.tin).parent),
@@ -28,7 +30,8 @@ rule templates:
     shell:
         "{params.py} -m analysis.cli templates --size {wildcards.size} --n {params.n} --ratio {params.ratio} "
         "--width {params.width} --height {params.height} --density {params.density} "
-        "--orientations {params.orientations} --thickness {params.thickness} --out {params.out} > {log} 2>&1"
+        "--orientations {params.orientations} --thickness {params.thickness} --layout {params.layout} "
+        "--corner-radius {params.corner_radius} --out {params.out} > {log} 2>&1"
 
 
 rule pack:

@@ -53,7 +53,11 @@ definitions:
       width: {$ref: "#/definitions/positive"}
       height: {$ref: "#/definitions/positive"}
       resolution: {type: integer, minimum: 1, maximum: 50}
-      ratio: {type: number, minimum: 1, maximum: 4}
+      ratio: {type: number, minimum: 1}
+      # smoother clumps (analysis/templates.py): spheres on the perimeter only, of radius corner_radius
+      # (0 = the grid's, from resolution and ratio)
+      layout: {type: string, enum: [grid, perimeter], default: grid}
+      corner_radius: {type: number, minimum: 0, default: 0.0}
       # templates 180/N degrees apart; at most 12: multisphere types 1..12 are the blocks' (13 is the
       # lid's, inputs/lib/lid_template.in) and inputs/lib/seeds.in has 12 block template seeds
       orientations: {type: integer, minimum: 1, maximum: 12, default: 12}

@@ -6,7 +6,8 @@ over a window of drive displacement [start, end]:
 
 * **mean excess** = mean(Ft/Fn) - mu, Ft/Fn the ratio of the contact force the bed exerts on the block
   (against the motion) to the normal force; mean over displacement (trapezoid, as
-  :func:`analysis.metrics.mean_shear_force`) over the whole modulation periods in the window;
+  :func:`analysis.metrics.mean_shear_force`) over whole periods of the bed (block length + clearance;
+  the drag test's default covers one) or, without a bed, of the modulation;
 * **modulation period** = 1 / the wavenumber of the highest local maximum of the periodogram of Ft/Fn
   (linear trend removed, Hann window, zero-padded 16x), among periods at most 2/3 of the window (at
   least 1.5 periods in the window); **amplitude** = that of the least-squares sinusoid at that period (with mean
@@ -141,8 +142,10 @@ def dissipation(time: ArrayLike, p_drive: ArrayLike, p_load: ArrayLike, ke: Arra
 
 def roughness(drive: ArrayLike, slip: ArrayLike, lift: ArrayLike, fx_contact: ArrayLike, fy_contact: ArrayLike,
               time: ArrayLike, p_drive: ArrayLike, p_load: ArrayLike, ke: ArrayLike, mu: float,
-              start: float, end: float) -> Roughness:
-    """The roughness metrics of one drag run over the drive displacement window [start, end] m."""
+              start: float, end: float, mean_period: float | None = None) -> Roughness:
+    """The roughness metrics of one drag run over the drive displacement window [start, end] m.
+    ``mean_period`` [m]: the mean is taken over whole multiples of it (the bed's period, block length +
+    clearance, if it fits in the window), else over whole modulation periods."""
     d = np.asarray(drive, float)
     r = friction_ratio(fx_contact, fy_contact)
     fy = np.asarray(fy_contact, float)
@@ -154,7 +157,8 @@ def roughness(drive: ArrayLike, slip: ArrayLike, lift: ArrayLike, fx_contact: Ar
     amp = sinusoid_fit(d, r, period, start, end)[0] if np.isfinite(period) else 0.0
     # the mean over a whole number of modulation periods (a part period biases it by up to
     # amplitude x period / (pi x window))
-    end_m = start + math.floor((end - start) / period + 1e-9) * period if np.isfinite(period) else end
+    unit = mean_period if (mean_period and np.isfinite(mean_period) and mean_period <= end - start) else period
+    end_m = start + math.floor((end - start) / unit + 1e-9) * unit if np.isfinite(unit) else end
     mean_r = mean_shear_force(d, r, start, end_m)
     t0, t1 = float(np.interp(start, d, t)), float(np.interp(end, d, t))
     slip_w = float(np.interp(end, d, s) - np.interp(start, d, s))
@@ -167,11 +171,12 @@ def roughness(drive: ArrayLike, slip: ArrayLike, lift: ArrayLike, fx_contact: Ar
                      end_mean=float(end_m))
 
 
-def roughness_of_table(df, mu: float, start: float, end: float | None = None) -> Roughness:
+def roughness_of_table(df, mu: float, start: float, end: float | None = None,
+                       mean_period: float | None = None) -> Roughness:
     """:func:`roughness` of a drag.csv table (pandas DataFrame); ``end`` None = the last row."""
     end = float(df["drive_displacement"].iloc[-1]) if end is None else end
     return roughness(df["drive_displacement"], df["slip"], df["lift"], df["fx_contact"], df["fy_contact"],
-                     df["time"], df["p_drive"], df["p_load"], df["ke"], mu, start, end)
+                     df["time"], df["p_drive"], df["p_load"], df["ke"], mu, start, end, mean_period)
 
 
 # ----------------------------------------------------------------------------- drops vs bump period

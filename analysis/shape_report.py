@@ -1,0 +1,300 @@
+"""The shape study's report: do the findings depend on the block model? (docs/shape.md)
+
+Inputs per block model (one variant file of config/shape/, merged over config.yaml and
+config/shape.yaml): its campaign root (``results`` key: metrics/findings.json, tables/runs.csv,
+pack/<size>/seed<k>/pack_info.csv, benchmarks/shear/...tsv, shear/.../timeseries.csv) and its roughness
+drag runs (<roughness_root>/<size>/<model>/<bed>/mu<mu>/drag.csv). Pure functions build the rows;
+:func:`build_markdown` words them; :func:`write_report` writes. The findings' numbers and intervals are
+the campaign's own (analysis/tables.py findings, analysis/stats.py bootstrap); nothing is recomputed
+except the drops' alignment with the bump period (analysis/roughness.py).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import metrics as M
+from .config import block_geometry, findings_spec, merge_configs
+from .report import _fmt, _interval, _table, finding_titles
+from .roughness import drop_alignment, roughness_of_table
+from .templates import shape_metrics
+
+DRAG_WINDOW_START = 0.005    # [m] of drive displacement: the drive's start-up (~0.2 mm) is long over
+
+
+# ----------------------------------------------------------------------------- inputs
+def variant_config(base: dict, *overrides: dict) -> dict:
+    """config.yaml merged with the study's base and a variant, as Snakemake merges --configfile."""
+    out = base
+    for o in overrides:
+        out = merge_configs(out, o or {})
+    return out
+
+
+def block_model_of(config: dict, size: str) -> str:
+    """block_sizes.<size>.block_model (clump unless a variant names another model)."""
+    return str((config["block_sizes"][size] or {}).get("block_model") or "clump")
+
+
+def template_shape(config: dict, size: str) -> dict:
+    """Analytic shape of a clump model's template (analysis/templates.py); {} for other models."""
+    if block_model_of(config, size) != "clump":
+        return {}
+    g = block_geometry(config, size)
+    b = config["block_sizes"][size]
+    sm = shape_metrics(float(b["width"]), float(b["height"]), g["d"], g["n"], g["m"], g["s_a"], g["s_b"])
+    sm["nsph"] = g["nsph"]
+    sm["layout"] = g["layout"]
+    return sm
+
+
+def roughness_rows(root: Path, size: str, model: str) -> list[dict]:
+    """One row per drag run found under <root>/<size>/<model>/<bed>/mu<mu>/ (DONE written)."""
+    rows = []
+    for d in sorted((root / size / model).glob("*/mu*")):
+        if not (d / "DONE").exists():
+            continue
+        info = pd.read_csv(d / "info.csv").iloc[0].to_dict()
+        bed_period = float(info["bed_period"]) if info.get("bed") in ("fixed", "free") else None
+        r = roughness_of_table(pd.read_csv(d / "drag.csv"), float(info["mu"]), DRAG_WINDOW_START,
+                               mean_period=bed_period)
+        rows.append({"bed": str(info["bed"]), **r.as_dict()})
+    return rows
+
+
+def run_costs(res: Path, size: str) -> pd.DataFrame:
+    """Wall and CPU seconds of each shear run from Snakemake's benchmark files."""
+    rows = []
+    for f in sorted((res / "benchmarks" / "shear" / size).glob("seed*/*.tsv")):
+        t = pd.read_csv(f, sep="\t")
+        rows.append({"seed": int(f.parent.name[4:]), "case": f.stem, "s": float(t["s"].iloc[0]),
+                     "cpu_time": float(t["cpu_time"].iloc[0]) if "cpu_time" in t else float("nan")})
+    return pd.DataFrame(rows)
+
+
+def packing(res: Path, size: str) -> pd.DataFrame:
+    """pack_info.csv of each packing (solid area fraction phi, specimen height H, ...)."""
+    rows = [pd.read_csv(f).iloc[0].to_dict() | {"seed_dir": f.parent.name}
+            for f in sorted((res / "pack" / size).glob("seed*/pack_info.csv"))]
+    return pd.DataFrame(rows)
+
+
+def bump_period(config: dict, size: str) -> float:
+    """Sphere spacing along a clump's long side [m] (the period one face's bumps present); NaN else."""
+    if block_model_of(config, size) != "clump":
+        return float("nan")
+    return float(block_geometry(config, size)["s_b"])
+
+
+def run_alignment(ts: pd.DataFrame, config: dict, period: float) -> dict:
+    """The sawtooth metric's force drops of one run (analysis.metrics.sawtooth_index, the campaign's
+    window and threshold) tested for the bump period (analysis.roughness.drop_alignment)."""
+    an = config["analysis"]
+    d0, d1 = an["force_window"]
+    st = an["sawtooth"]
+    saw = M.sawtooth_index(ts["displacement"], ts["shear_force"], d0, d1, st["drop_threshold"], st["smooth_window"])
+    out = drop_alignment(saw.drops, period)
+    out["n_drops"] = saw.n_drops
+    return out
+
+
+def alignment_rows(res: Path, config: dict, size: str, period: float) -> list[dict]:
+    rows = []
+    for f in sorted((res / "shear" / size).glob("seed*/*/timeseries.csv")):
+        if not (f.parent / "DONE").exists():       # a run still going
+            continue
+        a = run_alignment(pd.read_csv(f), config, period)
+        rows.append({"seed": int(f.parent.parent.name[4:]), "case": f.parent.name, "n": a["n_drops"],
+                     "R": a["at_period"]["R"], "p": a["at_period"]["p"], "R_median_others": a["comparison_R_median"],
+                     "rank_fraction": a["rank_fraction"]})
+    return rows
+
+
+def pooled_alignment(rows: list[dict]) -> dict:
+    """Fisher's combination of the runs' Rayleigh p-values (chi-square with 2k degrees of freedom,
+    closed form for even degrees), the number of runs with p < 0.05, and the median rank fraction."""
+    ps = np.array([r["p"] for r in rows if np.isfinite(r["p"]) and r["p"] > 0])
+    if ps.size == 0:
+        return {"k": 0, "p_fisher": float("nan"), "n_below_005": 0, "median_rank_fraction": float("nan")}
+    x = -np.sum(np.log(ps))          # chi2 / 2 with 2k dof: P(chi2 >= 2x) = exp(-x) sum_{j<k} x^j / j!
+    k = ps.size
+    p = math.exp(-x) * sum(x ** j / math.factorial(j) for j in range(k))
+    return {"k": int(k), "p_fisher": float(min(1.0, p)), "n_below_005": int(np.sum(ps < 0.05)),
+            "median_rank_fraction": float(np.median([r["rank_fraction"] for r in rows]))}
+
+
+# ----------------------------------------------------------------------------- judgements
+def closest_to_rectangles(roughness: dict[str, list[dict]], bed: str = "fixed") -> tuple[str | None, dict]:
+    """The model whose drag on ``bed`` is nearest a true rectangle's (all zero): the smallest sum over
+    its mu values of |mean excess| + amplitude + |dissipation excess|; returns (model, scores)."""
+    scores = {}
+    for model, rows in roughness.items():
+        rr = [r for r in rows if r["bed"] == bed]
+        if rr:
+            scores[model] = float(sum(abs(r["mean_excess"]) + (r["amplitude"] if np.isfinite(r["amplitude"]) else 0.0)
+                                      + abs(r["dissipation_excess"]) for r in rr) / len(rr))
+    return (min(scores, key=scores.get) if scores else None), scores
+
+
+def intervals_overlap(a: dict | None, b: dict | None) -> bool | None:
+    """Two bootstrap intervals (analysis.stats.Interval dicts) overlap; None if either is missing."""
+    if not a or not b or not all(np.isfinite([a["lo"], a["hi"], b["lo"], b["hi"]])):
+        return None
+    return bool(a["lo"] <= b["hi"] and b["lo"] <= a["hi"])
+
+
+def dependence(findings: dict[str, dict], size: str) -> dict[str, dict]:
+    """Per finding key: the verdicts of each model and whether the finding depends on the model
+    (verdicts differ, or a metric's intervals do not overlap between two models)."""
+    ivs = {m: next((iv for iv in f.get("intervals", []) if iv["size"] == size), None) for m, f in findings.items()}
+    ivs = {m: iv for m, iv in ivs.items() if iv}
+    out = {}
+    if not ivs:
+        return out
+    keys = sorted(set().union(*(iv["verdicts"] for iv in ivs.values())))
+    for k in keys:
+        verdicts = {m: iv["verdicts"].get(k) for m, iv in ivs.items()}
+        metric_keys = [mk for mk in next(iter(ivs.values()))["metrics"] if _metric_for(k, mk)]
+        disjoint = []
+        models = list(ivs)
+        for mk in metric_keys:
+            for i in range(len(models)):
+                for j in range(i + 1, len(models)):
+                    ov = intervals_overlap(ivs[models[i]]["metrics"].get(mk), ivs[models[j]]["metrics"].get(mk))
+                    if ov is False:
+                        disjoint.append(f"{mk}: {models[i]} vs {models[j]}")
+        out[k] = {"verdicts": verdicts, "verdicts_differ": len(set(verdicts.values())) > 1,
+                  "disjoint_intervals": disjoint,
+                  "depends": len(set(verdicts.values())) > 1 or bool(disjoint)}
+    return out
+
+
+def _metric_for(verdict_key: str, metric_key: str) -> bool:
+    prefix = {"finding1": ("force_ratio",), "finding2": ("sawtooth_ratio",),
+              "finding3": ("lobe_ratio", "saddle_ratio", "separation"),
+              "finding3_shares": ("share_ratio", "log_distance_difference")}.get(verdict_key, ())
+    return metric_key.startswith(prefix)
+
+
+# ----------------------------------------------------------------------------- words
+def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[dict] | None = None) -> str:
+    """``models``: name -> dict(config, shape, roughness rows, findings (findings.json or None), costs,
+    packing, alignment rows). ``campaign_alignment``: [dict(label, rows, period)] of other campaigns."""
+    names = list(models)
+    any_cfg = next(iter(models.values()))["config"]
+    titles = finding_titles(any_cfg)
+    sp = findings_spec(any_cfg)
+    L = ["# Shape study: do the findings depend on the block model?", "",
+         f"Block size {size}; block models {', '.join(names)}; cases {', '.join(any_cfg['cases'])}; seeds "
+         f"{', '.join(map(str, any_cfg['seeds']))}. Definitions: docs/shape.md.", ""]
+    # ---- shape
+    L += ["## The block models", ""]
+    rows = []
+    for m in names:
+        sh = models[m]["shape"]
+        if sh:
+            rows.append([m, models[m]["model"], sh["layout"], sh["nsph"], _fmt(sh["corner_radius"] * 1e3),
+                         f"{100 * sh['area_error']:+.2f} %", f"{_fmt(sh['bump_long'] * 1e3)} / {_fmt(sh['bump_short'] * 1e3)}",
+                         f"{sh['nesting_deg_long']:.1f} / {sh['nesting_deg_short']:.1f}"])
+        else:
+            rows.append([m, models[m]["model"], "n/a", "n/a", "n/a", "n/a", "0 (flat faces)", "0"])
+    L += _table(["model", "block model", "layout", "spheres", "corner radius [mm]", "outline area error",
+                 "bump height long / short side [mm]", "nesting angle long / short [deg]"], rows)
+    # ---- roughness
+    L += ["## Roughness (drag test, inputs/roughness/drag.in)", "",
+          f"Window from {DRAG_WINDOW_START * 1e3:g} mm of drive displacement to the end; a true rectangle on a flat "
+          "face: excess 0, amplitude 0, dissipation excess 0.", ""]
+    rows = []
+    for m in names:
+        for r in sorted(models[m]["roughness"], key=lambda r: (r["bed"], r["mu"])):
+            rows.append([m, r["bed"], _fmt(r["mu"]), f"{r['mean_excess']:+.4f}", _fmt(r["amplitude"]),
+                         _fmt(r["period"] * 1e3) if np.isfinite(r["period"]) else "none", _fmt(r["std_ratio"]),
+                         f"{_fmt(r['min_ratio'])} … {_fmt(r['max_ratio'])}", f"{r['dissipation_excess']:+.4f}",
+                         _fmt(r["lift_range"] * 1e3)])
+    L += _table(["model", "bed", "μ", "mean Ft/Fn − μ", "amplitude", "period [mm]", "std Ft/Fn", "Ft/Fn range",
+                 "dissipation/(Fn·slip) − μ", "lift range [mm]"], rows)
+    best, scores = closest_to_rectangles({m: models[m]["roughness"] for m in names})
+    if best:
+        L += [f"**Closest to the paper's rectangles** (smallest mean of |excess| + amplitude + |dissipation excess| "
+              f"over μ on the fixed bed): **{best}** (" + ", ".join(f"{m} {_fmt(s)}" for m, s in scores.items()) + ").", ""]
+    # ---- cost and packing
+    L += ["## Cost per run and packing density", ""]
+    rows = []
+    for m in names:
+        c, p = models[m]["costs"], models[m]["packing"]
+        rows.append([m, len(c), _fmt(c["s"].median()) if len(c) else "n/a",
+                     f"{_fmt(c['s'].min())} … {_fmt(c['s'].max())}" if len(c) else "n/a",
+                     _fmt(p["phi"].mean()) if len(p) and "phi" in p else "n/a",
+                     f"{_fmt(p['phi'].min())} … {_fmt(p['phi'].max())}" if len(p) and "phi" in p else "n/a",
+                     int(p["nspheres"].iloc[0]) if len(p) and "nspheres" in p else "n/a"])
+    L += _table(["model", "shear runs", "median wall time [s]", "range [s]", "mean φ", "φ range", "spheres"], rows)
+    L += ["Wall times are Snakemake's benchmark of each shear job on the shared 2-core machine (other jobs "
+          "running): compare them between models only roughly.", ""]
+    # ---- findings
+    L += ["## Findings per block model", ""]
+    keys = {1: [f"force_ratio {sp['reference']}/{c}" for c in sp["compared"]],
+            2: [f"sawtooth_ratio {sp['reference']}/{sp['baseline2']}"],
+            3: [f"{k} {c}" for k in ("lobe_ratio", "saddle_ratio") for c in (sp["reference"], sp["baseline3"])]}
+    vkey = {1: "finding1", 2: "finding2", 3: "finding3"}
+    for i in (1, 2, 3):
+        L += [f"### {titles[i]}", ""]
+        rows = []
+        for m in names:
+            f = models[m]["findings"]
+            iv = next((x for x in (f or {}).get("intervals", []) if x["size"] == size), None)
+            per_seed = [g.get(vkey[i]) for g in (f or {}).get("groups", []) if g["size"] == size]
+            held = f"{sum(1 for v in per_seed if v)} of {len(per_seed)}" if per_seed else "n/a"
+            if iv is None:
+                rows.append([m, "not run", *["n/a"] * len(keys[i]), "n/a"])
+                continue
+            rows.append([m, held, *[_interval(iv["metrics"].get(k)) for k in keys[i]], iv["verdicts"].get(vkey[i], "n/a")])
+        L += _table(["model", "held per seed", *keys[i], "verdict on the intervals"], rows)
+    dep = dependence({m: models[m]["findings"] for m in names if models[m]["findings"]}, size)
+    if dep:
+        L += ["### Which findings depend on the block model", "",
+              "A finding depends on the model if its verdict on the intervals differs between models, or one of "
+              "its metrics' intervals do not overlap between two models.", ""]
+        rows = [[k, "; ".join(f"{m}: {v}" for m, v in d["verdicts"].items()), "yes" if d["depends"] else "no",
+                 "; ".join(d["disjoint_intervals"]) or "none"] for k, d in dep.items()]
+        L += _table(["finding", "verdicts", "depends on the model", "disjoint intervals"], rows)
+    # ---- drops vs bump period
+    L += ["## Do the sawtooth's force drops come at the bump period?", "",
+          "Rayleigh test of the drops' phases 2π d / s (d: shear displacement at the drop's peak, s: the sphere "
+          "spacing along a block's long side); R = 1: all drops at one phase, ~1/√n at random; rank = the fraction "
+          "of 61 comparison periods (0.5–2 s) with an R at least as large (small: s stands out). Pooled: Fisher's "
+          "combination of the runs' p-values.", ""]
+    blocks = [(c["label"], c["rows"], c["period"]) for c in campaign_alignment or []]
+    blocks += [(f"shape study, {m}", models[m]["alignment"], models[m]["bump_period"]) for m in names]
+    for label, rows_a, period in blocks:
+        if not rows_a:
+            continue
+        pool = pooled_alignment(rows_a)
+        L += [f"**{label}** (s = {_fmt(period * 1e3)} mm): {pool['n_below_005']} of {pool['k']} runs with p < 0.05; "
+              f"Fisher's pooled p = {_fmt(pool['p_fisher'])}; median rank {_fmt(pool['median_rank_fraction'])}.", ""]
+        L += _table(["seed", "case", "drops", "R", "p", "median R of the others", "rank"],
+                    [[r["seed"], r["case"], r["n"], _fmt(r["R"]), _fmt(r["p"]), _fmt(r["R_median_others"]),
+                      _fmt(r["rank_fraction"])] for r in sorted(rows_a, key=lambda r: (r["case"], r["seed"]))])
+    return "\n".join(L) + "\n"
+
+
+def collect(config: dict, name: str, size: str, roughness_root: Path) -> dict:
+    """Everything the report needs of one model (reads files; missing parts are empty)."""
+    res = Path(config["results"])
+    fj = res / "metrics" / "findings.json"
+    period = bump_period(config, size)
+    return {"config": config, "model": block_model_of(config, size), "shape": template_shape(config, size),
+            "roughness": roughness_rows(roughness_root, size, name),
+            "findings": json.loads(fj.read_text()) if fj.exists() else None,
+            "costs": run_costs(res, size), "packing": packing(res, size), "bump_period": period,
+            "alignment": alignment_rows(res, config, size, period) if np.isfinite(period) else []}
+
+
+def write_report(md: str, out: Path) -> None:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(md)
+    tmp.replace(out)

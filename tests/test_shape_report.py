@@ -1,0 +1,78 @@
+"""The shape study's report (analysis/shape_report.py): its judgements on known inputs, and the
+study's config files load, validate and give each model its own output root."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from analysis import shape_report as SR
+from analysis.config import check_config
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def iv(point, lo, hi, n=3):
+    return {"point": point, "lo": lo, "hi": hi, "n_seeds": n, "level": 0.95}
+
+
+def test_pooled_alignment_is_fishers_method():
+    # one run: Fisher's p is the run's p; two runs of p = 0.05 each: chi2 = -2 ln(0.0025) with 4 dof,
+    # P = 0.0025 (1 - ln 0.0025) = 0.01748
+    assert SR.pooled_alignment([{"p": 0.2, "rank_fraction": 0.5}])["p_fisher"] == pytest.approx(0.2)
+    two = SR.pooled_alignment([{"p": 0.05, "rank_fraction": 0.1}, {"p": 0.05, "rank_fraction": 0.3}])
+    assert two["p_fisher"] == pytest.approx(0.0025 * (1 - math.log(0.0025)), rel=1e-12)
+    assert two["median_rank_fraction"] == pytest.approx(0.2) and two["n_below_005"] == 0
+
+
+def test_closest_to_rectangles_prefers_the_flattest():
+    rough = {"a": [{"bed": "fixed", "mean_excess": 0.01, "amplitude": 0.1, "dissipation_excess": 0.005}],
+             "b": [{"bed": "fixed", "mean_excess": -0.002, "amplitude": 0.03, "dissipation_excess": 0.001},
+                   {"bed": "free", "mean_excess": 0.5, "amplitude": 0.5, "dissipation_excess": 0.5}],
+             "flat": [{"bed": "fixed", "mean_excess": 0.0, "amplitude": float("nan"), "dissipation_excess": 0.0}]}
+    best, scores = SR.closest_to_rectangles(rough)
+    assert best == "flat" and scores["b"] == pytest.approx(0.033) and scores["a"] == pytest.approx(0.115)
+
+
+def test_intervals_overlap():
+    assert SR.intervals_overlap(iv(1, 0.8, 1.2), iv(1.1, 1.15, 1.3)) is True
+    assert SR.intervals_overlap(iv(1, 0.8, 1.2), iv(1.5, 1.3, 1.7)) is False
+    assert SR.intervals_overlap(iv(1, float("nan"), float("nan")), iv(1, 0, 2)) is None
+
+
+def test_dependence_on_the_model():
+    def findings(v1, lo, hi):
+        return {"intervals": [{"size": "large", "verdicts": {"finding1": v1, "finding2": "holds at 95 %"},
+                               "metrics": {"force_ratio ratedep/mu0.1": iv(1, lo, hi),
+                                           "sawtooth_ratio ratedep/mu0.1": iv(2, 1.5, 2.5)}}]}
+    same = SR.dependence({"a": findings("holds at 95 %", 0.9, 1.1), "b": findings("holds at 95 %", 1.0, 1.2)}, "large")
+    assert not same["finding1"]["depends"] and not same["finding2"]["depends"]
+    apart = SR.dependence({"a": findings("holds at 95 %", 0.9, 1.1), "b": findings("holds at 95 %", 1.3, 1.5)}, "large")
+    assert apart["finding1"]["depends"] and apart["finding1"]["disjoint_intervals"] and not apart["finding2"]["depends"]
+    verdict = SR.dependence({"a": findings("holds at 95 %", 0.9, 1.1), "b": findings("not shown at 95 %", 0.9, 1.1)},
+                            "large")
+    assert verdict["finding1"]["verdicts_differ"] and verdict["finding1"]["depends"]
+
+
+@pytest.mark.parametrize("model", sorted(p.stem for p in (ROOT / "config" / "shape").glob("*.yaml")))
+def test_shape_configs_validate_with_their_own_root(model):
+    load = lambda p: yaml.safe_load((ROOT / p).read_text()) or {}  # noqa: E731
+    cfg = SR.variant_config(load("config.yaml"), load("config/shape.yaml"), load(f"config/shape/{model}.yaml"))
+    check_config(cfg)
+    assert cfg["results"] == f"results/shape/{model}" and cfg["sizes"] == ["large"] and len(cfg["seeds"]) >= 3
+    assert SR.block_model_of(cfg, "large") in ("clump", "superquadric")
+
+
+def test_the_smooth_model_is_smoother_than_today_s():
+    load = lambda p: yaml.safe_load((ROOT / p).read_text()) or {}  # noqa: E731
+    shapes = {m: SR.template_shape(SR.variant_config(load("config.yaml"), load("config/shape.yaml"),
+                                                     load(f"config/shape/{m}.yaml")), "large")
+              for m in ("clump", "smooth")}
+    c, s = shapes["clump"], shapes["smooth"]
+    assert c["nsph"] == 8 and s["nsph"] == 24
+    assert s["bump_long"] < c["bump_long"] / 3 and s["nesting_deg_long"] < c["nesting_deg_long"]
+    assert abs(s["area_error"]) < abs(c["area_error"])
+    # the bump period of today's clump: the sphere spacing along the long side, (b - d) / (m - 1)
+    clump = SR.variant_config(load("config.yaml"), load("config/shape.yaml"), load("config/shape/clump.yaml"))
+    assert SR.bump_period(clump, "large") == pytest.approx((0.06 - 0.08 / 3) / 3, rel=1e-12)

@@ -24,6 +24,7 @@ from .roughness import drop_alignment, roughness_of_table
 from .templates import shape_metrics
 
 DRAG_WINDOW_START = 0.005    # [m] of drive displacement: the drive's start-up (~0.2 mm) is long over
+BIG_DROP = 0.2               # [-] a "big" drop (a sawtooth tooth) is at least this fraction of the mean force
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -99,6 +100,10 @@ def run_alignment(ts: pd.DataFrame, config: dict, period: float) -> dict:
     saw = M.sawtooth_index(ts["displacement"], ts["shear_force"], d0, d1, st["drop_threshold"], st["smooth_window"])
     out = drop_alignment(saw.drops, period)
     out["n_drops"] = saw.n_drops
+    pos = np.sort([d for d, *_ in saw.drops])
+    out["median_spacing"] = float(np.median(np.diff(pos))) if pos.size > 1 else float("nan")
+    big = [dr for dr in saw.drops if dr[2] >= BIG_DROP * abs(saw.mean_force)]
+    out["big"] = drop_alignment(big, period)["at_period"]
     return out
 
 
@@ -110,7 +115,8 @@ def alignment_rows(res: Path, config: dict, size: str, period: float) -> list[di
         a = run_alignment(pd.read_csv(f), config, period)
         rows.append({"seed": int(f.parent.parent.name[4:]), "case": f.parent.name, "n": a["n_drops"],
                      "R": a["at_period"]["R"], "p": a["at_period"]["p"], "R_median_others": a["comparison_R_median"],
-                     "rank_fraction": a["rank_fraction"]})
+                     "rank_fraction": a["rank_fraction"], "median_spacing": a["median_spacing"],
+                     "n_big": a["big"]["n"], "R_big": a["big"]["R"], "p_big": a["big"]["p"]})
     return rows
 
 
@@ -120,11 +126,12 @@ def pooled_alignment(rows: list[dict]) -> dict:
     ps = np.array([r["p"] for r in rows if np.isfinite(r["p"]) and r["p"] > 0])
     if ps.size == 0:
         return {"k": 0, "p_fisher": float("nan"), "n_below_005": 0, "median_rank_fraction": float("nan")}
+    ranks = [r["rank_fraction"] for r in rows if np.isfinite(r["rank_fraction"])]
     x = -np.sum(np.log(ps))          # chi2 / 2 with 2k dof: P(chi2 >= 2x) = exp(-x) sum_{j<k} x^j / j!
     k = ps.size
     p = math.exp(-x) * sum(x ** j / math.factorial(j) for j in range(k))
     return {"k": int(k), "p_fisher": float(min(1.0, p)), "n_below_005": int(np.sum(ps < 0.05)),
-            "median_rank_fraction": float(np.median([r["rank_fraction"] for r in rows]))}
+            "median_rank_fraction": float(np.median(ranks)) if ranks else float("nan")}
 
 
 # ----------------------------------------------------------------------------- judgements
@@ -275,9 +282,15 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
         pool = pooled_alignment(rows_a)
         L += [f"**{label}** (s = {_fmt(period * 1e3)} mm): {pool['n_below_005']} of {pool['k']} runs with p < 0.05; "
               f"Fisher's pooled p = {_fmt(pool['p_fisher'])}; median rank {_fmt(pool['median_rank_fraction'])}.", ""]
-        L += _table(["seed", "case", "drops", "R", "p", "median R of the others", "rank"],
-                    [[r["seed"], r["case"], r["n"], _fmt(r["R"]), _fmt(r["p"]), _fmt(r["R_median_others"]),
-                      _fmt(r["rank_fraction"])] for r in sorted(rows_a, key=lambda r: (r["case"], r["seed"]))])
+        big = pooled_alignment([{"p": r["p_big"], "rank_fraction": float("nan")} for r in rows_a])
+        L += [f"Big drops only (≥ {BIG_DROP:g} × the mean force): {big['n_below_005']} of {big['k']} runs with "
+              f"p < 0.05; Fisher's pooled p = {_fmt(big['p_fisher'])}.", ""]
+        L += _table(["seed", "case", "drops", "median spacing [mm]", "R", "p", "median R of the others", "rank",
+                     "big drops", "R big", "p big"],
+                    [[r["seed"], r["case"], r["n"], _fmt(r["median_spacing"] * 1e3), _fmt(r["R"]), _fmt(r["p"]),
+                      _fmt(r["R_median_others"]), _fmt(r["rank_fraction"]), r["n_big"], _fmt(r["R_big"]),
+                      _fmt(r["p_big"])]
+                     for r in sorted(rows_a, key=lambda r: (r["case"], r["seed"]))])
     return "\n".join(L) + "\n"
 
 

@@ -124,6 +124,7 @@ def test_drops_at_the_bump_period_stand_out():
 # ----------------------------------------------------------------------------- engine
 def run_drag(tmp_path, **v) -> tuple[pd.DataFrame, dict]:
     exe = REPO / "bin" / "liggghts"
+    tmp_path.mkdir(parents=True, exist_ok=True)
     out = tmp_path / "drag"
     cmd = [str(exe), "-in", str(DECK), "-var", "root", str(REPO), "-var", "out_dir", str(out), "-log", "none"]
     for k, val in v.items():
@@ -177,3 +178,43 @@ def test_bad_values_stop_the_deck_before_anything_is_written(engine, tmp_path, v
     last = [ln for ln in p.stdout.splitlines() if ln.strip()][-1]
     assert last.startswith("ERROR: ") and msg in last, p.stdout[-2000:]
     assert not (tmp_path / "a").exists()
+
+
+# today's clumps (inputs/templates/large_n2_r2) on a fixed bed of block faces, the deck's defaults
+# (sigma_n 5760 Pa on the long side: Fn = 9.216 N; 0.02 m/s; evp + rate_dependent at constant mu),
+# window 5 mm .. end (the mean over one bed period, 60.1 mm), as measured on 2026-12-14 (docs/shape.md)
+PINNED = {0.0: dict(mean_excess=0.0006, amplitude=0.0913, period=0.01263, std_ratio=0.1122, dissipation_excess=0.0000),
+          0.4: dict(mean_excess=0.0064, amplitude=0.1066, period=0.01264, std_ratio=0.1313, dissipation_excess=0.0070)}
+
+
+@pytest.mark.engine
+def test_today_s_clumps_on_a_fixed_bed(engine, tmp_path):
+    """Pins today's roughness and checks it against geometry and the slope law.
+    * lift range = the analytic bump height of a sphere sliding over the face's spheres (d - sqrt(d^2 -
+      s^2/4) = 0.585 mm): the dragged block keeps its orientation, so all its spheres ride in phase;
+      1 % (the contact overlap under 9.2 N is ~1e-6 m);
+    * pinned values (the same binary repeats them bitwise; the tolerances leave room for a compiler or a
+      contact-model change that does not change the physics): amplitude and std 3 %, period 2 %, the
+      excesses 0.002 absolute (a tenth of the modulation's amplitude);
+    * slope law: a face on a slope of angle theta has Ft/Fn = (mu + tan theta) / (1 - mu tan theta); to
+      second order in theta the modulation grows as (1 + mu^2) and the mean excess is mu (1 + mu^2) <theta^2>,
+      with <theta^2> = std(Ft/Fn)^2 at mu = 0: amplitude ratio to 5 %, excess to 0.003 absolute (the
+      third-order terms at std 0.11: ~ mu theta^3 ~ 5e-4, and the excess's own pin tolerance)."""
+    from analysis.templates import block_props, shape_metrics
+    bp = block_props(0.04, 0.06, 2, 2.0)
+    bump = shape_metrics(0.04, 0.06, bp["d"], bp["n"], bp["m"], bp["s_a"], bp["s_b"])["bump_long"]
+    got = {}
+    for mu in (0.0, 0.4):
+        df, info = run_drag(tmp_path / f"mu{mu}", tdir=REPO / "inputs" / "templates" / "large_n2_r2", bed="fixed", mu=mu)
+        r = R.roughness_of_table(df, mu, 0.005, mean_period=float(info["bed_period"]))
+        got[mu] = r
+        assert r.lift_range == pytest.approx(bump, rel=0.01)
+        pin = PINNED[mu]
+        assert r.amplitude == pytest.approx(pin["amplitude"], rel=0.03)
+        assert r.std_ratio == pytest.approx(pin["std_ratio"], rel=0.03)
+        assert r.period == pytest.approx(pin["period"], rel=0.02)
+        assert r.mean_excess == pytest.approx(pin["mean_excess"], abs=0.002)
+        assert r.dissipation_excess == pytest.approx(pin["dissipation_excess"], abs=0.002)
+    mu = 0.4
+    assert got[mu].amplitude / got[0.0].amplitude == pytest.approx(1 + mu * mu, rel=0.05)
+    assert got[mu].mean_excess == pytest.approx(mu * (1 + mu * mu) * got[0.0].std_ratio ** 2, abs=0.003)

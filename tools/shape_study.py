@@ -42,15 +42,21 @@ def model_config(name: str) -> dict:
     return cfg
 
 
-def run_campaign(name: str, cfg: dict, cores: int) -> None:
+def run_campaign(name: str, cfg: dict, cores: int, seeds: list[int] | None = None) -> None:
     target = f"{cfg['results']}/metrics/findings.json"
     cmd = ["nice", "-n", "10", str(Path(sys.executable).with_name("snakemake")), "--cores", str(cores),
-           "--configfile", "config/shape.yaml", f"config/shape/{name}.yaml", "--", target]
+           "--configfile", "config/shape.yaml", f"config/shape/{name}.yaml"]
+    if seeds:   # one more config file (Snakemake's --config would pass the seeds as strings)
+        over = ROOT / "results" / "shape" / f"seeds_{'-'.join(map(str, seeds))}.yaml"
+        over.parent.mkdir(parents=True, exist_ok=True)
+        over.write_text(yaml.safe_dump({"seeds": list(seeds)}))
+        cmd.append(str(over.relative_to(ROOT)))
+    cmd += ["--", target]
     print("[shape]", " ".join(cmd), flush=True)
     subprocess.run(cmd, cwd=ROOT, check=True)
 
 
-def run_drags(name: str, cfg: dict, size: str, rough_root: Path) -> None:
+def run_drags(name: str, cfg: dict, size: str, rough_root: Path, drags=DRAGS) -> None:
     tdir = Path(cfg["results"]) / "templates" / size
     if not (ROOT / tdir / "info.in").exists():
         subprocess.run([str(Path(sys.executable).with_name("snakemake")), "--cores", "1", "--configfile",
@@ -58,7 +64,7 @@ def run_drags(name: str, cfg: dict, size: str, rough_root: Path) -> None:
                        cwd=ROOT, check=True)
     model = SR.block_model_of(cfg, size)
     dt = cfg["block_sizes"][size]["dt"]
-    for bed, mu in DRAGS:
+    for bed, mu in drags:
         out = rough_root / size / name / bed / f"mu{mu:g}"
         if (ROOT / out / "DONE").exists():
             continue
@@ -78,15 +84,21 @@ def main(argv=None) -> int:
     p.add_argument("--campaign", default=None, help="a campaign root (e.g. results): its drops' bump-period test too")
     p.add_argument("--report-only", action="store_true", help="only (re)write the report from what has run")
     p.add_argument("--no-campaign", action="store_true", help="run the drag tests and the report, not the campaigns")
+    p.add_argument("--seeds", type=int, nargs="+", default=None,
+                   help="run the campaigns for these seeds only (default: config/shape.yaml's); the findings "
+                        "then cover these")
+    p.add_argument("--drags", nargs="+", default=None, metavar="BED:MU",
+                   help="only these drag tests, e.g. fixed:0 free:0.4 (default: all of DRAGS)")
     p.add_argument("--out", default="results/shape/report.md")
     a = p.parse_args(argv)
     rough = Path(a.roughness_root)
     cfgs = {m: model_config(m) for m in a.models}
     if not a.report_only:
+        drags = [(b, float(x)) for b, x in (d.split(":") for d in a.drags)] if a.drags else DRAGS
         for m, cfg in cfgs.items():
-            run_drags(m, cfg, a.size, rough)
+            run_drags(m, cfg, a.size, rough, drags)
             if not a.no_campaign:
-                run_campaign(m, cfg, a.cores)
+                run_campaign(m, cfg, a.cores, a.seeds)
     models = {m: SR.collect(cfg, m, a.size, ROOT / rough) for m, cfg in cfgs.items()}
     camp = []
     if a.campaign:

@@ -224,7 +224,7 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
     except ValueError as e:
         raise SystemExit(f"make_templates: {e}")
     pts, d, t, mass, nsph = bp["pts"], bp["d"], bp["t"], bp["mass"], bp["nsph"]
-    area_u, corner, notch = shape_error(a, b, pts, d)
+    _, corner, notch = shape_error(a, b, pts, d, res=200)   # corner rounding and deepest notch (exact)
     sm = shape_metrics(a, b, d, bp["n"], bp["m"], bp["s_a"], bp["s_b"])
     sm["nsph"] = nsph
     if layout == "grid":
@@ -287,15 +287,15 @@ def write_block(size, n, ratio, thickness, outroot, quiet=False, width=None, hei
         f.write(f"variable blk_area equal {a * b:.10g}  # true area [m2]\n")
     txt = (f"{name}: {bp['n']}x{bp['m']}={bp['n'] * bp['m']} spheres," if layout == "grid" else
            f"{name}: {nsph} spheres on the perimeter,") + (f" d={d * 1e3:.3f} mm, t={t * 1e3:.3f} mm, mass={mass * 1e3:.4f} g; "
-           f"union area {area_u * 1e4:.4f} cm2 vs {a * b * 1e4:.4f} cm2 ({100 * (area_u / (a * b) - 1):+.2f} %), "
+           f"outline area {sm['area_outline'] * 1e4:.4f} cm2 vs {a * b * 1e4:.4f} cm2 ({100 * sm['area_error']:+.2f} %), "
            f"corner rounding {corner * 1e3:.3f} mm, edge notch depth {notch * 1e3:.3f} mm")
-    txt2 = shape_line(name, bp, sm)
+    txt2 = shape_line(name, bp, sm)   # the analytic shape
     with open(os.path.join(out, "shape.txt"), "w") as f:
         f.write(txt + "\n" + txt2 + "\n")
     if not quiet:
         print(txt)
         print(txt2)
-    return dict(name=name, n=bp["n"], m=bp["m"], d=d, t=t, mass=mass, area_union=area_u, area=a * b,
+    return dict(name=name, n=bp["n"], m=bp["m"], d=d, t=t, mass=mass, area_union=sm["area_outline"], area=a * b,
                 corner=corner, notch=notch, nsph=nsph, shape=sm)
 
 

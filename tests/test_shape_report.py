@@ -76,3 +76,21 @@ def test_the_smooth_model_is_smoother_than_today_s():
     # the bump period of today's clump: the sphere spacing along the long side, (b - d) / (m - 1)
     clump = SR.variant_config(load("config.yaml"), load("config/shape.yaml"), load("config/shape/clump.yaml"))
     assert SR.bump_period(clump, "large") == pytest.approx((0.06 - 0.08 / 3) / 3, rel=1e-12)
+
+
+def test_the_study_command_writes_a_report_from_what_has_run(tmp_path):
+    """`tools/shape_study.py --report-only` (no engine): the report and its JSON summary are written,
+    with every section, whatever has run so far (here: no drag test in an empty roughness root)."""
+    import subprocess
+    import sys
+    out = tmp_path / "report.md"
+    p = subprocess.run([sys.executable, str(ROOT / "tools" / "shape_study.py"), "--report-only", "--models", "clump",
+                        "smooth", "--roughness-root", str(tmp_path / "rough"), "--out", str(out)],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    md = out.read_text()
+    for section in ("## The block models", "## Roughness", "## Cost per run", "## Findings per block model",
+                    "## Do the sawtooth's force drops come at the bump period?"):
+        assert section in md
+    assert "| smooth | clump | perimeter | 24 |" in md
+    assert out.with_suffix(".json").exists()

@@ -99,7 +99,8 @@ def main(argv=None) -> int:
             run_drags(m, cfg, a.size, rough, drags)
             if not a.no_campaign:
                 run_campaign(m, cfg, a.cores, a.seeds)
-    models = {m: SR.collect(cfg, m, a.size, ROOT / rough) for m, cfg in cfgs.items()}
+    models = {m: SR.collect(cfg | {"results": str(ROOT / cfg["results"])}, m, a.size, ROOT / rough)
+              for m, cfg in cfgs.items()}
     camp = []
     if a.campaign:
         base = load(ROOT / "config.yaml") | {"results": a.campaign}

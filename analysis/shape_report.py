@@ -110,7 +110,7 @@ def run_alignment(ts: pd.DataFrame, config: dict, period: float) -> dict:
 def alignment_rows(res: Path, config: dict, size: str, period: float) -> list[dict]:
     rows = []
     for f in sorted((res / "shear" / size).glob("seed*/*/timeseries.csv")):
-        if not (f.parent / "DONE").exists():       # a run still going
+        if not (f.parent / "DONE").exists() or f.parent.name not in config["cases"]:   # running, or not asked for
             continue
         a = run_alignment(pd.read_csv(f), config, period)
         rows.append({"seed": int(f.parent.parent.name[4:]), "case": f.parent.name, "n": a["n_drops"],
@@ -198,6 +198,12 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     L = ["# Shape study: do the findings depend on the block model?", "",
          f"Block size {size}; block models {', '.join(names)}; cases {', '.join(any_cfg['cases'])}; seeds "
          f"{', '.join(map(str, any_cfg['seeds']))}. Definitions: docs/shape.md.", ""]
+    for m in names:
+        f = models[m]["findings"]
+        seeds = sorted({g["seed"] for g in (f or {}).get("groups", []) if g["size"] == size})
+        L += [f"- **{m}**: campaign results from `{models[m]['config']['results']}`" +
+              (f", seeds {', '.join(map(str, seeds))}" if seeds else " (not run yet)") + "."]
+    L += [""]
     # ---- shape
     L += ["## The block models", ""]
     rows = []

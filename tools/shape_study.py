@@ -89,6 +89,9 @@ def main(argv=None) -> int:
                         "then cover these")
     p.add_argument("--drags", nargs="+", default=None, metavar="BED:MU",
                    help="only these drag tests, e.g. fixed:0 free:0.4 (default: all of DRAGS)")
+    p.add_argument("--results", nargs="+", default=[], metavar="MODEL=ROOT",
+                   help="read MODEL's campaign from ROOT instead of its own root (e.g. clump=results: the "
+                        "campaign's large-block runs are the clump model's, same config)")
     p.add_argument("--out", default="results/shape/report.md")
     a = p.parse_args(argv)
     rough = Path(a.roughness_root)
@@ -99,8 +102,9 @@ def main(argv=None) -> int:
             run_drags(m, cfg, a.size, rough, drags)
             if not a.no_campaign:
                 run_campaign(m, cfg, a.cores, a.seeds)
-    models = {m: SR.collect(cfg | {"results": str(ROOT / cfg["results"])}, m, a.size, ROOT / rough)
-              for m, cfg in cfgs.items()}
+    roots = {m: str(ROOT / cfg["results"]) for m, cfg in cfgs.items()}
+    roots.update({k: str(ROOT / v) for k, v in (r.split("=", 1) for r in a.results)})
+    models = {m: SR.collect(cfg | {"results": roots[m]}, m, a.size, ROOT / rough) for m, cfg in cfgs.items()}
     camp = []
     if a.campaign:
         base = load(ROOT / "config.yaml") | {"results": a.campaign}

@@ -122,16 +122,23 @@ def alignment_rows(res: Path, config: dict, size: str, period: float) -> list[di
 
 def pooled_alignment(rows: list[dict]) -> dict:
     """Fisher's combination of the runs' Rayleigh p-values (chi-square with 2k degrees of freedom,
-    closed form for even degrees), the number of runs with p < 0.05, and the median rank fraction."""
+    closed form for even degrees), the number of runs with p < 0.05, the median and mean rank fraction
+    and the mean rank's z against ranks uniform on (0, 1) (sd 1/sqrt(12 k)): the Rayleigh p-values
+    assume independent drops, but drops come in bursts, which raises R at every period alike; the rank
+    compares the bump period with its neighbours and is not fooled by that (z << 0: the bump period
+    stands out)."""
     ps = np.array([r["p"] for r in rows if np.isfinite(r["p"]) and r["p"] > 0])
     if ps.size == 0:
-        return {"k": 0, "p_fisher": float("nan"), "n_below_005": 0, "median_rank_fraction": float("nan")}
+        return {"k": 0, "p_fisher": float("nan"), "n_below_005": 0, "median_rank_fraction": float("nan"),
+                "mean_rank_fraction": float("nan"), "rank_z": float("nan")}
     ranks = [r["rank_fraction"] for r in rows if np.isfinite(r["rank_fraction"])]
     x = -np.sum(np.log(ps))          # chi2 / 2 with 2k dof: P(chi2 >= 2x) = exp(-x) sum_{j<k} x^j / j!
     k = ps.size
     p = math.exp(-x) * sum(x ** j / math.factorial(j) for j in range(k))
     return {"k": int(k), "p_fisher": float(min(1.0, p)), "n_below_005": int(np.sum(ps < 0.05)),
-            "median_rank_fraction": float(np.median(ranks)) if ranks else float("nan")}
+            "median_rank_fraction": float(np.median(ranks)) if ranks else float("nan"),
+            "mean_rank_fraction": float(np.mean(ranks)) if ranks else float("nan"),
+            "rank_z": float((np.mean(ranks) - 0.5) * math.sqrt(12 * len(ranks))) if ranks else float("nan")}
 
 
 # ----------------------------------------------------------------------------- judgements
@@ -279,7 +286,8 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
           "Rayleigh test of the drops' phases 2π d / s (d: shear displacement at the drop's peak, s: the sphere "
           "spacing along a block's long side); R = 1: all drops at one phase, ~1/√n at random; rank = the fraction "
           "of 61 comparison periods (0.5–2 s) with an R at least as large (small: s stands out). Pooled: Fisher's "
-          "combination of the runs' p-values.", ""]
+          "combination of the runs' p-values (drops come in bursts, which raises R at every period alike: read the "
+          "p-values beside the rank, which compares the bump period with its neighbours).", ""]
     blocks = [(c["label"], c["rows"], c["period"]) for c in campaign_alignment or []]
     blocks += [(f"shape study, {m}", models[m]["alignment"], models[m]["bump_period"]) for m in names]
     for label, rows_a, period in blocks:
@@ -287,7 +295,9 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
             continue
         pool = pooled_alignment(rows_a)
         L += [f"**{label}** (s = {_fmt(period * 1e3)} mm): {pool['n_below_005']} of {pool['k']} runs with p < 0.05; "
-              f"Fisher's pooled p = {_fmt(pool['p_fisher'])}; median rank {_fmt(pool['median_rank_fraction'])}.", ""]
+              f"Fisher's pooled p = {_fmt(pool['p_fisher'])}; rank median {_fmt(pool['median_rank_fraction'])}, mean "
+              f"{_fmt(pool['mean_rank_fraction'])} (z = {_fmt(pool['rank_z'], 2)} against uniform ranks; ≪ 0 would "
+              "mean the bump period stands out).", ""]
         big = pooled_alignment([{"p": r["p_big"], "rank_fraction": float("nan")} for r in rows_a])
         L += [f"Big drops only (≥ {BIG_DROP:g} × the mean force): {big['n_below_005']} of {big['k']} runs with "
               f"p < 0.05; Fisher's pooled p = {_fmt(big['p_fisher'])}.", ""]

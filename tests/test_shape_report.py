@@ -24,6 +24,8 @@ def test_pooled_alignment_is_fishers_method():
     two = SR.pooled_alignment([{"p": 0.05, "rank_fraction": 0.1}, {"p": 0.05, "rank_fraction": 0.3}])
     assert two["p_fisher"] == pytest.approx(0.0025 * (1 - math.log(0.0025)), rel=1e-12)
     assert two["median_rank_fraction"] == pytest.approx(0.2) and two["n_below_005"] == 0
+    # mean rank 0.2 of 2 runs: z = (0.2 - 0.5) sqrt(24)
+    assert two["rank_z"] == pytest.approx(-0.3 * math.sqrt(24))
 
 
 def test_closest_to_rectangles_prefers_the_flattest():

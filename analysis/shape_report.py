@@ -248,12 +248,15 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
         c, p = models[m]["costs"], models[m]["packing"]
         rows.append([m, len(c), _fmt(c["s"].median()) if len(c) else "n/a",
                      f"{_fmt(c['s'].min())} … {_fmt(c['s'].max())}" if len(c) else "n/a",
+                     _fmt(c["cpu_time"].median()) if len(c) else "n/a",
                      _fmt(p["phi"].mean()) if len(p) and "phi" in p else "n/a",
                      f"{_fmt(p['phi'].min())} … {_fmt(p['phi'].max())}" if len(p) and "phi" in p else "n/a",
                      int(p["nspheres"].iloc[0]) if len(p) and "nspheres" in p else "n/a"])
-    L += _table(["model", "shear runs", "median wall time [s]", "range [s]", "mean φ", "φ range", "spheres"], rows)
-    L += ["Wall times are Snakemake's benchmark of each shear job on the shared 2-core machine (other jobs "
-          "running): compare them between models only roughly.", ""]
+    L += _table(["model", "shear runs", "median wall time [s]", "range [s]", "median CPU time [s]", "mean φ",
+                 "φ range", "spheres"], rows)
+    L += ["Wall and CPU times are Snakemake's benchmark of each shear job on the shared 2-core machine (other "
+          "jobs running; CPU time depends less on the load): compare them between models only roughly. "
+          "φ = the packing's solid area fraction (pack_info.csv).", ""]
     # ---- findings
     L += ["## Findings per block model", ""]
     keys = {1: [f"force_ratio {sp['reference']}/{c}" for c in sp["compared"]],

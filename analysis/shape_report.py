@@ -67,10 +67,12 @@ def roughness_rows(root: Path, size: str, model: str) -> list[dict]:
     return rows
 
 
-def run_costs(res: Path, size: str) -> pd.DataFrame:
-    """Wall and CPU seconds of each shear run from Snakemake's benchmark files."""
+def run_costs(res: Path, size: str, cases: list[str] | None = None) -> pd.DataFrame:
+    """Wall and CPU seconds of each shear run (of ``cases``, default all) from Snakemake's benchmark files."""
     rows = []
     for f in sorted((res / "benchmarks" / "shear" / size).glob("seed*/*.tsv")):
+        if cases is not None and f.stem not in cases:
+            continue
         t = pd.read_csv(f, sep="\t")
         rows.append({"seed": int(f.parent.name[4:]), "case": f.stem, "s": float(t["s"].iloc[0]),
                      "cpu_time": float(t["cpu_time"].iloc[0]) if "cpu_time" in t else float("nan")})
@@ -321,7 +323,7 @@ def collect(config: dict, name: str, size: str, roughness_root: Path) -> dict:
     return {"config": config, "model": block_model_of(config, size), "shape": template_shape(config, size),
             "roughness": roughness_rows(roughness_root, size, name),
             "findings": json.loads(fj.read_text()) if fj.exists() else None,
-            "costs": run_costs(res, size), "packing": packing(res, size), "bump_period": period,
+            "costs": run_costs(res, size, config["cases"]), "packing": packing(res, size), "bump_period": period,
             "alignment": alignment_rows(res, config, size, period) if np.isfinite(period) else []}
 
 

@@ -164,8 +164,10 @@ def intervals_overlap(a: dict | None, b: dict | None) -> bool | None:
 
 
 def dependence(findings: dict[str, dict], size: str) -> dict[str, dict]:
-    """Per finding key: the verdicts of each model and whether the finding depends on the model
-    (verdicts differ, or a metric's intervals do not overlap between two models)."""
+    """Per finding key: the verdicts of each model and whether the finding depends on the model: True if
+    the confident verdicts (holds / not shown at the level) differ or a metric's intervals do not overlap
+    between two models; False if every model has a confident verdict and they agree with overlapping
+    intervals; None (undetermined) otherwise, e.g. too few seeds for a verdict."""
     ivs = {m: next((iv for iv in f.get("intervals", []) if iv["size"] == size), None) for m, f in findings.items()}
     ivs = {m: iv for m, iv in ivs.items() if iv}
     out = {}
@@ -183,9 +185,10 @@ def dependence(findings: dict[str, dict], size: str) -> dict[str, dict]:
                     ov = intervals_overlap(ivs[models[i]]["metrics"].get(mk), ivs[models[j]]["metrics"].get(mk))
                     if ov is False:
                         disjoint.append(f"{mk}: {models[i]} vs {models[j]}")
-        out[k] = {"verdicts": verdicts, "verdicts_differ": len(set(verdicts.values())) > 1,
-                  "disjoint_intervals": disjoint,
-                  "depends": len(set(verdicts.values())) > 1 or bool(disjoint)}
+        confident = {m: v for m, v in verdicts.items() if isinstance(v, str) and v.startswith(("holds", "not shown"))}
+        differ = len(set(confident.values())) > 1
+        depends = True if (differ or disjoint) else (False if len(confident) == len(verdicts) else None)
+        out[k] = {"verdicts": verdicts, "verdicts_differ": differ, "disjoint_intervals": disjoint, "depends": depends}
     return out
 
 
@@ -281,9 +284,11 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     dep = dependence({m: models[m]["findings"] for m in names if models[m]["findings"]}, size)
     if dep:
         L += ["### Which findings depend on the block model", "",
-              "A finding depends on the model if its verdict on the intervals differs between models, or one of "
-              "its metrics' intervals do not overlap between two models.", ""]
-        rows = [[k, "; ".join(f"{m}: {v}" for m, v in d["verdicts"].items()), "yes" if d["depends"] else "no",
+              "A finding depends on the model if its verdicts on the intervals (holds / not shown) differ between "
+              "models, or one of its metrics' intervals do not overlap between two models; undetermined if a model "
+              "has too few seeds for a verdict and no intervals are disjoint.", ""]
+        rows = [[k, "; ".join(f"{m}: {v}" for m, v in d["verdicts"].items()),
+                 {True: "yes", False: "no", None: "undetermined"}[d["depends"]],
                  "; ".join(d["disjoint_intervals"]) or "none"] for k, d in dep.items()]
         L += _table(["finding", "verdicts", "depends on the model", "disjoint intervals"], rows)
     # ---- drops vs bump period

@@ -55,6 +55,9 @@ def test_dependence_on_the_model():
     verdict = SR.dependence({"a": findings("holds at 95 %", 0.9, 1.1), "b": findings("not shown at 95 %", 0.9, 1.1)},
                             "large")
     assert verdict["finding1"]["verdicts_differ"] and verdict["finding1"]["depends"]
+    few = SR.dependence({"a": findings("too few seeds (2 < 3) for a verdict at 95 %", 0.9, 1.1),
+                         "b": findings("too few seeds (1 < 3) for a verdict at 95 %", 0.9, 1.1)}, "large")
+    assert few["finding1"]["depends"] is None and not few["finding1"]["verdicts_differ"]
 
 
 @pytest.mark.parametrize("model", sorted(p.stem for p in (ROOT / "config" / "shape").glob("*.yaml")))

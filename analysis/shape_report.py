@@ -274,13 +274,15 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
         for m in names:
             f = models[m]["findings"]
             iv = next((x for x in (f or {}).get("intervals", []) if x["size"] == size), None)
-            per_seed = [g.get(vkey[i]) for g in (f or {}).get("groups", []) if g["size"] == size]
+            groups = [g for g in (f or {}).get("groups", []) if g["size"] == size]
+            per_seed = [g.get(vkey[i]) for g in groups]
             held = f"{sum(1 for v in per_seed if v)} of {len(per_seed)}" if per_seed else "n/a"
             if iv is None:
-                rows.append([m, "not run", *["n/a"] * len(keys[i]), "n/a"])
+                rows.append([m, "not run", "n/a", *["n/a"] * len(keys[i]), "n/a"])
                 continue
-            rows.append([m, held, *[_interval(iv["metrics"].get(k)) for k in keys[i]], iv["verdicts"].get(vkey[i], "n/a")])
-        L += _table(["model", "held per seed", *keys[i], "verdict on the intervals"], rows)
+            rows.append([m, held, "; ".join(f"seed {g['seed']}: {_seed_value(g, i, sp)}" for g in groups),
+                         *[_interval(iv["metrics"].get(k)) for k in keys[i]], iv["verdicts"].get(vkey[i], "n/a")])
+        L += _table(["model", "held per seed", "per seed", *keys[i], "verdict on the intervals"], rows)
     dep = dependence({m: models[m]["findings"] for m in names if models[m]["findings"]}, size)
     if dep:
         L += ["### Which findings depend on the block model", "",
@@ -318,6 +320,18 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
                       _fmt(r["p_big"])]
                      for r in sorted(rows_a, key=lambda r: (r["case"], r["seed"]))])
     return "\n".join(L) + "\n"
+
+
+def _seed_value(g: dict, finding: int, sp: dict) -> str:
+    """One seed's number of a finding (findings.json group): 1 the force ratio to comparable_to, 2 the
+    sawtooth ratio to the baseline, 3 the reference's two-cloud verdict."""
+    ref = sp["reference"]
+    if finding == 1:
+        return _fmt(g["ratios"].get(f"{ref}/{sp['comparable_to']}"))
+    if finding == 2:
+        a, b = g["sawtooth_index"].get(ref), g["sawtooth_index"].get(sp["baseline2"])
+        return _fmt(a / b) if a is not None and b else "n/a"
+    return str(g["two_clouds"].get(ref))
 
 
 def collect(config: dict, name: str, size: str, roughness_root: Path) -> dict:

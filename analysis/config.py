@@ -208,6 +208,23 @@ def stable_dt(config: dict, size: str) -> dict:
             "dt_max": f * dt_c, "geometry": g}
 
 
+def size_dt(config: dict, size: str) -> float:
+    """Time step [s] of a block size: block_sizes.<size>.dt, or with ``dt: auto``
+    numerics.dt_auto_fraction x the stability estimate dt_c of :func:`stable_dt` (docs/scaling.md)."""
+    dt = config["block_sizes"][size]["dt"]
+    if dt == "auto":
+        return float(_get(config, "numerics", "dt_auto_fraction")) * stable_dt(config, size)["dt_c"]
+    return float(dt)
+
+
+def resolve_auto_dt(config: dict) -> dict:
+    """A copy of ``config`` with every ``dt: auto`` replaced by its number (:func:`size_dt`), so the rules
+    and decks see one time step per size."""
+    sizes = {name: (dict(b, dt=size_dt(config, name)) if isinstance(b, dict) and b.get("dt") == "auto" else b)
+             for name, b in (config.get("block_sizes") or {}).items()}
+    return {**config, "block_sizes": sizes}
+
+
 FINDING_CASE_KEYS = ("reference_case", "finding1.comparable_to", "finding1.well_below", "finding2.baseline",
                      "finding3.baseline", "finding3.similar")
 
@@ -334,8 +351,17 @@ def cross_value_errors(config: dict) -> list[str]:
     if _num(rc.get("min_time")) and _num(rc.get("max_time")) and not rc["min_time"] <= rc["max_time"]:
         out.append(f"config key numerics.reconsolidation.min_time = {rc['min_time']!r} is not allowed; allowed: "
                    f"min_time <= max_time (= {rc['max_time']!r} s)")
+    fa, fs = num.get("dt_auto_fraction"), num.get("dt_safety", schema_default("numerics", "dt_safety"))
+    if _num(fa) and _num(fs) and fa > fs:
+        out.append(f"config key numerics.dt_auto_fraction = {fa!r} is not allowed; allowed: <= numerics.dt_safety "
+                   f"(= {fs!r}): dt: auto must lie inside the accepted bound")
     for name in config.get("sizes") or []:
         b = sizes.get(name)
+        if isinstance(b, dict) and b.get("dt") == "auto":
+            try:
+                b = dict(b, dt=size_dt(config, name))
+            except (TypeError, ValueError, KeyError):
+                continue   # the schema reports missing/ill-typed keys
         if not isinstance(b, dict) or not all(_num(b.get(k)) for k in ("width", "height", "resolution", "ratio", "dt")):
             continue   # the schema reports missing/ill-typed keys
         w, h, dt = b["width"], b["height"], b["dt"]

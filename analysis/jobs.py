@@ -122,7 +122,7 @@ def _g(x) -> str:
 
 def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     """Variables shared by pack.in and shear.in (names from inputs/lib/vars.in, docs/decks.md)."""
-    from .config import box_flange
+    from .config import box_flange, size_dt
 
     b = config["block_sizes"][size]
     m = config["material"]
@@ -140,7 +140,7 @@ def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
         "sigma_n": _g(float(config["loading"]["sigma_n"])),
         "rho": _g(float(m["density"])),
         "g": _g(float(m["gravity"])),
-        "dt": _g(float(b["dt"])),
+        "dt": _g(size_dt(config, size)),
         "zeta": _g(float(m["damping_ratio"])),
         "kn_pa": _g(float(m["normal_stiffness"])),
         "kt_pa": _g(float(m["tangential_stiffness"])),
@@ -155,17 +155,19 @@ def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     v = common_vars(config, size, seed, tdir)
     v["mu_pack"] = _g(float(config["material"]["mu_pack"]))
     v["settle_max"] = _g(float(config["numerics"]["settle_time"]))
+    if config["numerics"].get("ke_block") is not None:
+        v["ke_block"] = _g(float(config["numerics"]["ke_block"]))
     return v
 
 
 def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str) -> dict:
     """Variables of inputs/shear.in (its header lists them); run_dir is added by run_deck."""
-    from .config import case_params, fig5_window, schema_default
+    from .config import case_params, fig5_window, schema_default, size_dt
 
     p = case_params(config, case)
     n = config["numerics"]
     ld = config["loading"]
-    dt = float(config["block_sizes"][size]["dt"])
+    dt = size_dt(config, size)
     v = common_vars(config, size, seed, tdir)
     v |= {
         "pack_dir": pack_dir,
@@ -185,6 +187,11 @@ def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_di
         # histogram snapshot at the start of Fig. 5's steady window (analysis/window.py subtracts it)
         "hist_win": _g(float(fig5_window(config)[0] or 0.0)),
     }
+    # optional (the deck's defaults when absent; set by the scaling configurations, docs/scaling.md)
+    if n.get("ke_block") is not None:
+        v["ke_block"] = _g(float(n["ke_block"]))
+    if n.get("histogram_force_range") is not None:
+        v["hist_fmin"], v["hist_fmax"] = (_g(float(x)) for x in n["histogram_force_range"])
     rc = {**schema_default("numerics", "reconsolidation"), **n.get("reconsolidation", {})}
     v |= {"recon": int(bool(rc["enabled"])), "recon_min": _g(float(rc["min_time"])),
           "recon_max": _g(float(rc["max_time"]))}

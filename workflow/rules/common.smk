@@ -13,7 +13,8 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from analysis.config import ConfigError, block_geometry, block_orientations, check_config, specimen_selection
+from analysis.config import (ConfigError, block_geometry, block_orientations, check_config, resolve_auto_dt,
+                             specimen_selection)
 from analysis.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -22,6 +23,7 @@ try:
 except ConfigError as err:
     raise WorkflowError(f"CONFIG ERROR: {err}")
 validate(config, "../schemas/config.schema.yaml")   # also fills schema defaults
+config.update(resolve_auto_dt(config))   # dt: auto -> the number from the stability estimate (docs/scaling.md)
 
 CASES, SIZES, SEEDS = config["cases"], config["sizes"], config["seeds"]
 ENGINE = config["engine"]["binary"]

@@ -57,7 +57,11 @@ definitions:
       # templates 180/N degrees apart; at most 12: multisphere types 1..12 are the blocks' (13 is the
       # lid's, inputs/lib/lid_template.in) and inputs/lib/seeds.in has 12 block template seeds
       orientations: {type: integer, minimum: 1, maximum: 12, default: 12}
-      dt: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
+      # a number [s], or auto: numerics.dt_auto_fraction x the stability estimate dt_c (docs/pipeline.md)
+      dt:
+        oneOf:
+          - {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
+          - {const: auto}
     additionalProperties: false
   name_list:
     type: array
@@ -131,6 +135,16 @@ properties:
       progress_interval: {$ref: "#/definitions/positive"}
       histogram_interval: {$ref: "#/definitions/positive"}
       dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      # dt: auto = this x dt_c; 0.29 gives the campaign's large-block 8e-6 s (docs/scaling.md)
+      dt_auto_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.29}
+      # optional; absent = the deck defaults (inputs/lib/vars.in): a block counts as at rest below
+      # ke_block [J] of kinetic energy per block; the histogram's force bins [N] (fix contact/energy fbins)
+      ke_block: {$ref: "#/definitions/positive"}
+      histogram_force_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {$ref: "#/definitions/positive"}
     additionalProperties: false
   analysis:
     type: object
@@ -229,6 +243,16 @@ properties:
       tangential_model: {type: string, enum: [rate_dependent, history]}
       energy: {type: boolean}
       mpi_ranks: {type: integer, minimum: 1}
+    additionalProperties: false
+  scaling:
+    # what a scaling configuration (config/scaling/) scaled, read by the scaling report; no effect on a run
+    type: object
+    properties:
+      series: {type: string}
+      block_factor: {$ref: "#/definitions/positive"}
+      box_factor: {$ref: "#/definitions/positive"}
+      speed_factor: {$ref: "#/definitions/positive"}
+      load_rule: {type: string, enum: [constant, lithostatic]}
     additionalProperties: false
   results:
     type: string

@@ -179,3 +179,30 @@ def test_dry_run_of_each_config(name):
               if len(ln.split()) == 2 and ln.split()[1].isdigit()}
     assert counts["shear"] == len(cfg["cases"]) * len(cfg["seeds"]) and counts["pack"] == len(cfg["seeds"])
     assert f"results/scaling/{name}/report/report.md" in p.stdout and " results/shear/" not in p.stdout
+
+
+# ----------------------------------------------------------------------------- the report's pure parts
+def test_log_steps_sums_every_run(tmp_path):
+    from analysis.scaling_report import log_steps
+
+    log = tmp_path / "log.liggghts"
+    log.write_text("Loop time of 3.76e-07 on 1 procs for 0 steps with 740 atoms, finish time x\n"
+                   "Step Time\nLoop time of 0.984186 on 1 procs for 10000 steps with 740 atoms, finish time y\n"
+                   "Loop time of 2.5 on 1 procs for 12496 steps with 740 atoms\n")
+    steps, secs = log_steps(log)
+    assert steps == 22496 and secs == pytest.approx(3.484186 + 3.76e-07, rel=1e-12)
+    assert log_steps(tmp_path / "missing") == (0, 0.0)
+
+
+def test_box_plan_is_blocks_times_steps_over_the_measured_rate():
+    from analysis.scaling_report import box_plan
+
+    src = {"name": "box2", "steps_estimate": 7.5e5, "cost": {"block_steps_per_s": 1.0e6, "block_steps_per_cpu_s": 2.0e6,
+                                                              "steps_mean": 9.0e5}}
+    tgt = {"name": "box4", "steps_estimate": 1.5e6, "blocks_estimate": 1392, "seeds_planned": [1, 2],
+           "cases": ["a", "b", "c", "d"]}
+    p = box_plan([src, tgt])
+    # steps x 1.2 (the source's re-consolidation overhead 9e5 / 7.5e5), 1392 blocks, 1e6 block-steps/s
+    assert p["steps"] == pytest.approx(1.8e6) and p["run_s"] == pytest.approx(1392 * 1.8e6 / 1e6)
+    assert p["run_cpu_s"] == pytest.approx(p["run_s"] / 2) and p["runs"] == 8 and p["rate_from"] == "box2"
+    assert box_plan([tgt]) == {}

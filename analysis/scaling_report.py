@@ -35,8 +35,11 @@ def scaling_configs(repo: Path = REPO) -> dict[str, dict]:
     """name -> merged configuration (config.yaml, config/scaling.yaml, config/scaling/<name>.yaml)."""
     base = yaml.safe_load((repo / "config.yaml").read_text())
     base = merge_configs(base, yaml.safe_load((repo / "config" / "scaling.yaml").read_text()))
-    return {p.stem: merge_configs(base, yaml.safe_load(p.read_text()))
+    cfgs = {p.stem: merge_configs(base, yaml.safe_load(p.read_text()))
             for p in sorted((repo / "config" / "scaling").glob("*.yaml"))}
+    order = lambda kv: (list(SERIES_LABELS).index((kv[1].get("scaling") or {}).get("series", "reference")),  # noqa: E731
+                        (kv[1].get("scaling") or {}).get("block_factor", 1) * (kv[1].get("scaling") or {}).get("box_factor", 1))
+    return dict(sorted(cfgs.items(), key=order))
 
 
 def log_steps(log: Path) -> tuple[int, float]:
@@ -238,7 +241,8 @@ def plot_metric(ax, table: pd.DataFrame, metrics: list[tuple[str, str, dict]], a
     ax.set_xscale("log")
     ax.set_xlabel("block long side [m]" if axis == "block_height" else "blocks in the box")
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=6)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=6)
 
 
 def figure(table: pd.DataFrame, metrics, ylabel: str, path: Path, title: str, ref_lines=(), spread="interval",

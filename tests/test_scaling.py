@@ -154,6 +154,9 @@ def test_each_config_is_valid_with_its_own_root(name):
     assert cfg["box"]["length"] == pytest.approx(0.6 * sc["block_factor"] * sc["box_factor"])
     assert cfg["loading"]["shear_velocity"] == pytest.approx(0.02 * sc["speed_factor"])
     assert cfg["block_sizes"]["large"]["dt"] == "auto"
+    # the block series scale sigma_n with rho g H, the box series keep the paper's (the wording)
+    assert cfg["loading"]["sigma_n"] == pytest.approx(5760.0 * (sc["block_factor"] if sc["series"] != "box" else 1.0))
+    assert sc["load_rule"] == ("constant" if sc["series"] == "box" else "lithostatic")
 
 
 def test_campaign_deck_variables_are_unchanged_by_the_new_keys():

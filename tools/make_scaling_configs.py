@@ -32,12 +32,14 @@ VARIANTS = {
                                                      "pack": {"runtime": 120, "mem_mb": 4000}}},
              "the paper's blocks in a 2.4 x 1.6 m box (about 16x the blocks): through SLURM, docs/scaling.md"),
 }
-LOAD = "lithostatic"
+# the block series scale sigma_n with rho g H (docs/scaling.md); the box series keep the paper's sigma_n
+# (issue 16: "the same blocks in boxes of 2x and 4x the paper's L and H ... at the same sigma_n")
+LOAD = {"reference": "lithostatic", "block": "lithostatic", "block_speed": "lithostatic", "box": "constant"}
 
 
 def variant(base: dict, name: str) -> dict:
     series, sb, sl, sv, seeds, extra, _ = VARIANTS[name]
-    out = scaled_config(base, block=sb, box=sl, speed=sv, load=LOAD)
+    out = scaled_config(base, block=sb, box=sl, speed=sv, load=LOAD[series])
     out["scaling"]["series"] = series
     out["results"] = f"results/scaling/{name}"
     if seeds is not None:

@@ -4,7 +4,7 @@
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}
 box: {length: 1.2, target_height: 0.8, thickness: 0.0, flange: 0.16}
-loading: {sigma_n: 11520.0, shear_velocity: 0.02, displacement: 0.12, ramp_time: 0.1}
+loading: {sigma_n: 5760.0, shear_velocity: 0.02, displacement: 0.12, ramp_time: 0.1}
 numerics:
   settle_time: 2.0
   dump_interval: 0.2
@@ -19,6 +19,6 @@ analysis:
   fig5_window: [0.008, null]
   sawtooth: {drop_threshold: 0.05, smooth_window: 0.004}
   diagnostics: {fast_speed: 0.1, spectrum_segment: 0.06, bump_band: 0.2}
-scaling: {block_factor: 1.0, box_factor: 2.0, speed_factor: 1.0, load_rule: lithostatic, series: box}
+scaling: {block_factor: 1.0, box_factor: 2.0, speed_factor: 1.0, load_rule: constant, series: box}
 results: results/scaling/box2
 seeds: [1, 2]

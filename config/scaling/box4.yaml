@@ -4,7 +4,7 @@
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}
 box: {length: 2.4, target_height: 1.6, thickness: 0.0, flange: 0.32}
-loading: {sigma_n: 23040.0, shear_velocity: 0.02, displacement: 0.24, ramp_time: 0.2}
+loading: {sigma_n: 5760.0, shear_velocity: 0.02, displacement: 0.24, ramp_time: 0.2}
 numerics:
   settle_time: 4.0
   dump_interval: 0.4
@@ -13,13 +13,13 @@ numerics:
   histogram_interval: 0.4
   reconsolidation: {enabled: true, min_time: 0.4, max_time: 8.0}
   ke_block: 1.0e-08
-  histogram_force_range: [0.01, 100000.0]
+  histogram_force_range: [0.001, 10000.0]
 analysis:
   force_window: [0.04, 0.24]
   fig5_window: [0.016, null]
   sawtooth: {drop_threshold: 0.05, smooth_window: 0.008}
   diagnostics: {fast_speed: 0.1, spectrum_segment: 0.12, bump_band: 0.2}
-scaling: {block_factor: 1.0, box_factor: 4.0, speed_factor: 1.0, load_rule: lithostatic, series: box}
+scaling: {block_factor: 1.0, box_factor: 4.0, speed_factor: 1.0, load_rule: constant, series: box}
 results: results/scaling/box4
 seeds: [1, 2]
 resources:

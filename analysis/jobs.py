@@ -148,7 +148,7 @@ def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
         "normal_model": e["normal_model"],
         "tangential_model": e["tangential_model"],
         "energy": int(bool(e["energy"])),
-    }
+    } | ({"zwall": _g(float(config["box"]["wall_half_depth"]))} if config["box"].get("wall_half_depth") else {})
 
 
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:

@@ -4,7 +4,7 @@ campaign becomes the same experiment with more blocks (a bigger box) or with big
 Two factors and two rules:
 
 * ``block`` s_b: every length of a block and of the box is multiplied by s_b (block sizes, box, flange,
-  thickness if set, shear displacement and every analysis window in metres of shear), so the number of
+  wall panels' depth, thickness if set, shear displacement and every analysis window in metres of shear), so the number of
   blocks stays the paper's; ``box`` s_L: the box, flange and displacement only (same blocks, ~s_L^2 of them).
 * ``speed`` s_v: the shear speed is multiplied by s_v (1 = the paper's 0.02 m/s, so slip speeds and
   mu(v) keep their meaning; s_v = s_b is the second series).
@@ -38,6 +38,9 @@ LOAD_RULES = ("constant", "lithostatic")
 # (fix contact/energy fbins, docs/commands/fix_contact_energy.md)
 KE_BLOCK = 1.0e-8                 # [J]
 FORCE_BINS = (1.0e-3, 1.0e4)      # [N]
+# deck default of the STL wall panels' half extent in z (inputs/lib/vars.in zwall): scaled with the box, so
+# the panels' two triangles keep the paper's shape (a 15 m x 0.08 m panel is a "bad mesh" to LIGGGHTS)
+WALL_HALF_DEPTH = 0.04            # [m]
 
 # numerics.* intervals in seconds scaled with the shear's duration (timeseries_interval is not: 1 kHz floor)
 SHEAR_TIMED = ("dump_interval", "checkpoint_interval", "progress_interval", "histogram_interval")
@@ -110,7 +113,8 @@ def scaled_config(base: dict, *, block: float = 1.0, box: float = 1.0, speed: fl
         bs[name] = {**b, "width": b["width"] * sb, "height": b["height"] * sb, "dt": "auto"}
     bx = base["box"]
     box_out = {"length": bx["length"] * length, "target_height": bx["target_height"] * length,
-               "thickness": bx["thickness"] * sb, "flange": bx.get("flange", 0.08) * length}
+               "thickness": bx["thickness"] * sb, "flange": bx.get("flange", 0.08) * length,
+               "wall_half_depth": bx.get("wall_half_depth", WALL_HALF_DEPTH) * length}
     ld = base["loading"]
     loading = {"sigma_n": ld["sigma_n"] * sf, "shear_velocity": ld["shear_velocity"] * speed,
                "displacement": ld["displacement"] * length}

@@ -124,6 +124,7 @@ def test_shear_intervals_follow_the_shear_and_windows_the_displacement():
     assert o["analysis"]["force_window"] == [5 * x for x in b["analysis"]["force_window"]]
     assert o["analysis"]["fig5_window"] == [5 * b["analysis"]["fig5_window"][0], None]
     assert o["box"]["flange"] == pytest.approx(5 * 0.08) and o["loading"]["displacement"] == pytest.approx(0.3)
+    assert o["box"]["wall_half_depth"] == pytest.approx(5 * 0.04)      # the deck's zwall, x the lengths
     o = SC.scaled_config(b, block=5)               # T = 5
     assert o["numerics"]["histogram_interval"] == pytest.approx(5 * b["numerics"]["histogram_interval"])
 
@@ -169,6 +170,8 @@ def test_campaign_deck_variables_are_unchanged_by_the_new_keys():
     assert float(s["ke_block"]) == pytest.approx(1e-8 * 25 ** 3)
     assert float(s["dt"]) == pytest.approx(25 * 0.29 * 2.759e-5, rel=2e-4)
     assert float(pack_vars(variant("block25"), "large", 1, "t")["ke_block"]) == pytest.approx(1e-8 * 25 ** 3)
+    assert float(pack_vars(variant("block25"), "large", 1, "t")["zwall"]) == pytest.approx(0.04 * 25)
+    assert "zwall" not in pack_vars(cfg, "large", 1, "t")
 
 
 @pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")

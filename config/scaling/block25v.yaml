@@ -3,7 +3,7 @@
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block25v.yaml
 block_sizes:
   large: {width: 1.0, height: 1.5, resolution: 2, ratio: 2, orientations: 12, dt: auto}
-box: {length: 15.0, target_height: 10.0, thickness: 0.0, flange: 2.0}
+box: {length: 15.0, target_height: 10.0, thickness: 0.0, flange: 2.0, wall_half_depth: 1.0}
 loading: {sigma_n: 144000.0, shear_velocity: 0.5, displacement: 1.5, ramp_time: 0.05}
 numerics:
   settle_time: 25.0

@@ -3,7 +3,7 @@
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block5.yaml
 block_sizes:
   large: {width: 0.2, height: 0.3, resolution: 2, ratio: 2, orientations: 12, dt: auto}
-box: {length: 3.0, target_height: 2.0, thickness: 0.0, flange: 0.4}
+box: {length: 3.0, target_height: 2.0, thickness: 0.0, flange: 0.4, wall_half_depth: 0.2}
 loading: {sigma_n: 28800.0, shear_velocity: 0.02, displacement: 0.3, ramp_time: 0.25}
 numerics:
   settle_time: 5.0

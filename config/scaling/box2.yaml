@@ -3,7 +3,7 @@
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/box2.yaml
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}
-box: {length: 1.2, target_height: 0.8, thickness: 0.0, flange: 0.16}
+box: {length: 1.2, target_height: 0.8, thickness: 0.0, flange: 0.16, wall_half_depth: 0.08}
 loading: {sigma_n: 5760.0, shear_velocity: 0.02, displacement: 0.12, ramp_time: 0.1}
 numerics:
   settle_time: 2.0

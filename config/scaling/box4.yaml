@@ -3,7 +3,7 @@
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/box4.yaml
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}
-box: {length: 2.4, target_height: 1.6, thickness: 0.0, flange: 0.32}
+box: {length: 2.4, target_height: 1.6, thickness: 0.0, flange: 0.32, wall_half_depth: 0.16}
 loading: {sigma_n: 5760.0, shear_velocity: 0.02, displacement: 0.24, ramp_time: 0.2}
 numerics:
   settle_time: 4.0

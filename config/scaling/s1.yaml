@@ -3,7 +3,7 @@
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/s1.yaml
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}
-box: {length: 0.6, target_height: 0.4, thickness: 0.0, flange: 0.08}
+box: {length: 0.6, target_height: 0.4, thickness: 0.0, flange: 0.08, wall_half_depth: 0.04}
 loading: {sigma_n: 5760.0, shear_velocity: 0.02, displacement: 0.06, ramp_time: 0.05}
 numerics:
   settle_time: 1.0

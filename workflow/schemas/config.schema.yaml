@@ -94,6 +94,9 @@ properties:
       target_height: {$ref: "#/definitions/positive"}
       thickness: {$ref: "#/definitions/nonneg"}
       flange: {type: number, exclusiveMinimum: 0, default: 0.08}
+      # optional; absent = the deck default 0.04 m (inputs/lib/vars.in zwall): half extent in z of the STL
+      # wall panels; the scaling configurations scale it with the box so the panels' triangles keep their shape
+      wall_half_depth: {$ref: "#/definitions/positive"}
     additionalProperties: false
   loading:
     type: object

@@ -50,6 +50,7 @@ def _describe(err) -> str:
         "maxItems": f"at most {val} item(s)",
         "uniqueItems": "items without duplicates",
         "minProperties": f"at least {val} entr(y/ies)",
+        "const": f"{val!r}",
     }.get(v)
     if v == "required":
         missing = [k for k in val if isinstance(inst, dict) and k not in inst]

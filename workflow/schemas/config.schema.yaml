@@ -59,9 +59,9 @@ definitions:
       orientations: {type: integer, minimum: 1, maximum: 12, default: 12}
       # a number [s], or auto: numerics.dt_auto_fraction x the stability estimate dt_c (docs/pipeline.md)
       dt:
-        oneOf:
-          - {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
-          - {const: auto}
+        if: {type: string}
+        then: {const: auto}
+        else: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
     additionalProperties: false
   name_list:
     type: array

@@ -212,3 +212,18 @@ def test_box_plan_is_blocks_times_steps_over_the_measured_rate():
     assert p["steps"] == pytest.approx(1.8e6) and p["run_s"] == pytest.approx(1392 * 1.8e6 / 1e6)
     assert p["run_cpu_s"] == pytest.approx(p["run_s"] / 2) and p["runs"] == 8 and p["rate_from"] == "box2"
     assert box_plan([tgt]) == {}
+
+
+@pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
+def test_box4_plan_through_the_slurm_profile_asks_for_its_runtime():
+    # box4 does not fit on 2 cores: it runs through profiles/slurm, each shear asking for the config's
+    # resources.shear (720 min, docs/scaling.md's estimate with margin), each packing resources.pack
+    cfg = variant("box4")
+    p = subprocess.run([str(SNAKEMAKE), "-n", "--forceall", "--profile", "profiles/slurm", "--configfile",
+                        "config/scaling.yaml", "config/scaling/box4.yaml"], cwd=ROOT, capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    shear = cfg["resources"]["shear"]
+    lines = [ln for ln in p.stdout.splitlines() if "resources:" in ln and f"runtime={shear['runtime']}" in ln]
+    assert len(lines) == len(cfg["cases"]) * len(cfg["seeds"])
+    assert all(f"mem_mb={shear['mem_mb']}" in ln and "cpus_per_task=1" in ln for ln in lines)

@@ -135,6 +135,7 @@ def scale_point(name: str, config: dict, runs: pd.DataFrame) -> dict:
         for c in (ref, b3, sim3):
             pt["metrics"][f"{k} {c}"] = _iv(m, f"{k} {c}")
     pt["metrics"][f"log_distance_difference {ref}: {sim3} - {b3}"] = _iv(m, f"log_distance_difference {ref}: {sim3} - {b3}")
+    _fill_points(pt["metrics"], f["groups"], sp)
     for c, g in runs.groupby("case"):
         for col in ("tau_over_sigma_n", "tau_over_sigma_plane", "mean_shear_force_per_m"):
             v = g[col].astype(float).to_numpy()
@@ -148,6 +149,28 @@ def scale_point(name: str, config: dict, runs: pd.DataFrame) -> dict:
     pt["magnitude_like"] = _magnitude_like(pt, sp)
     pt["nature_like"] = _nature_like(pt, sp)
     return pt
+
+
+def _fill_points(metrics: dict, groups: list[dict], sp: dict) -> None:
+    """A metric whose interval could not be formed because a case of it did not run (the bootstrap pairs
+    every compared case) gets the mean over seeds of its per-seed value from the findings' groups, without
+    an interval (n_seeds 0 marks it)."""
+    ref, b2 = sp["reference"], sp["baseline2"]
+
+    def per_seed(get):
+        v = np.array([get(g) for g in groups], dtype=float)
+        return float(np.nanmean(v)) if np.isfinite(v).any() else float("nan")
+
+    def fill(key, get):
+        if key in metrics and not np.isfinite(metrics[key]["point"]):
+            metrics[key] = {"point": per_seed(get), "lo": float("nan"), "hi": float("nan"), "n_seeds": 0}
+
+    for c in sp["compared"]:
+        fill(f"force_ratio {ref}/{c}", lambda g, c=c: g["ratios"].get(f"{ref}/{c}", float("nan")))
+    fill(f"sawtooth_ratio {ref}/{b2}",
+         lambda g: g["sawtooth_index"].get(ref, float("nan")) / g["sawtooth_index"].get(b2, float("nan")))
+    for c in (ref, sp["baseline3"], sp["similar3"]):
+        fill(f"share_below_low_speed {c}", lambda g, c=c: g["share_below_low_speed"].get(c, float("nan")))
 
 
 def _RUNS_COLUMNS(runs: pd.DataFrame) -> list[str]:

@@ -16,48 +16,15 @@
 set -u
 mode=$1 out=$2 deck=$3
 shift 3
-for kv in "$@"; do
-  case "$kv" in *=*) ;; *) continue ;; esac
-  k=${kv%%=*}
-  case "$k" in *[!A-Za-z0-9_]*|'') continue ;; esac
-  eval "v_$k=\${kv#*=}"
-done
-get() { eval "printf '%s' \"\${v_$1-}\""; }
+. "$(dirname "$0")/checks_common.sh"
+read_values "$@"
 
 # ---- output: the verdict include, in the deck's output directory ---------------------------
-outdir=$(dirname "$out")
 created=""
 [ "$mode" = match ] && [ "$(get made)" != - ] && created=$(get made | tr ',' ' ')  # made by the values stage
-d=$outdir
-while [ ! -d "$d" ]; do created="$created $d"; d=$(dirname "$d"); done
-mkdir -p "$outdir" 2>/dev/null || {
-  # cannot even write the verdict: the deck's own include of OUT then fails with the path
-  echo "checks.sh: cannot create $outdir" >&2; exit 1; }
-verdict() {  # verdict "lines..." -> OUT, atomically
-  printf '%s\n' "$1" > "$out.tmp.$$" && mv -f "$out.tmp.$$" "$out"
-}
-fail() {
-  msg=$(printf '%s' "$*" | tr '"#$' "'  ")
-  body="shell rm $out"
-  [ -n "$created" ] && body="$body
-shell rmdir$created"
-  # echo none: the ERROR line is also the last line of the log (not the echoed `quit`)
-  verdict "$body
-echo none
-print \"ERROR: $msg\"
-quit"
-  exit 0
-}
+open_verdict
 
-# ---- value tests ---------------------------------------------------------------------------
-isnum() { printf '%s' "$1" | grep -Eq '^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'; }
-isint() { printf '%s' "$1" | grep -Eq '^[+]?[0-9]+$'; }
-cmp() { awk -v a="$1" -v b="$3" "BEGIN{exit !((a+0) $2 (b+0))}"; }
-need() {  # need NAME OP BOUND TEXT : NAME must be a number with NAME OP BOUND
-  x=$(get "$1")
-  isnum "$x" || fail "$1 = '$x' is not a number (allowed: $4)"
-  cmp "$x" "$2" "$3" || fail "$1 = $x is out of range (allowed: $4)"
-}
+# ---- value tests (isnum isint cmp need: checks_common.sh) ----------------------------------
 needint() {  # needint NAME MIN TEXT
   x=$(get "$1")
   { isint "$x" && cmp "$x" ">=" "$2"; } || fail "$1 = '$x' is not allowed (allowed: $3)"

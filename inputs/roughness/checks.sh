@@ -6,38 +6,10 @@
 set -u
 out=$1
 shift
-for kv in "$@"; do
-  case "$kv" in *=*) ;; *) continue ;; esac
-  k=${kv%%=*}
-  case "$k" in *[!A-Za-z0-9_]*|'') continue ;; esac
-  eval "v_$k=\${kv#*=}"
-done
-get() { eval "printf '%s' \"\${v_$1-}\""; }
-outdir=$(dirname "$out")
+. "$(dirname "$0")/../lib/checks_common.sh"
+read_values "$@"
 created=""
-d=$outdir
-while [ ! -d "$d" ]; do created="$created $d"; d=$(dirname "$d"); done
-mkdir -p "$outdir" 2>/dev/null || { echo "checks.sh: cannot create $outdir" >&2; exit 1; }
-verdict() { printf '%s\n' "$1" > "$out.tmp.$$" && mv -f "$out.tmp.$$" "$out"; }
-fail() {
-  msg=$(printf '%s' "$*" | tr '"#$' "'  ")
-  body="shell rm $out"
-  [ -n "$created" ] && body="$body
-shell rmdir$created"
-  verdict "$body
-echo none
-print \"ERROR: $msg\"
-quit"
-  exit 0
-}
-isnum() { printf '%s' "$1" | grep -Eq '^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'; }
-isint() { printf '%s' "$1" | grep -Eq '^[+]?[0-9]+$'; }
-cmp() { awk -v a="$1" -v b="$3" "BEGIN{exit !((a+0) $2 (b+0))}"; }
-need() {  # need NAME OP BOUND TEXT
-  x=$(get "$1")
-  isnum "$x" || fail "$1 = '$x' is not a number (allowed: $4)"
-  cmp "$x" "$2" "$3" || fail "$1 = $x is out of range (allowed: $4)"
-}
+open_verdict
 root=$(get root)
 here=$root/inputs/roughness
 bm=$(get block_model)

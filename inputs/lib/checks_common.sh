@@ -1,0 +1,48 @@
+# inputs/lib/checks_common.sh -- the machinery of the deck checks, sourced by inputs/lib/checks.sh and
+# inputs/roughness/checks.sh (never run by itself):
+#   read_values name=value ...  every argument NAME=VALUE into v_NAME (other words skipped); get NAME
+#   open_verdict                 make OUT's folder ($out), adding the folders it creates to $created
+#   verdict TEXT                 write OUT atomically;  fail MESSAGE: the failing include, exit 0
+#   isnum isint cmp need         value tests
+# The failing include removes OUT and the folders in $created, echoes nothing more, prints one line
+# "ERROR: <message>" and quits, so the deck ends with exit code 1 before it reads or writes anything.
+read_values() {
+  for kv in "$@"; do
+    case "$kv" in *=*) ;; *) continue ;; esac
+    k=${kv%%=*}
+    case "$k" in *[!A-Za-z0-9_]*|'') continue ;; esac
+    eval "v_$k=\${kv#*=}"
+  done
+}
+get() { eval "printf '%s' \"\${v_$1-}\""; }
+open_verdict() {
+  outdir=$(dirname "$out")
+  d=$outdir
+  while [ ! -d "$d" ]; do created="$created $d"; d=$(dirname "$d"); done
+  mkdir -p "$outdir" 2>/dev/null || {
+    # cannot even write the verdict: the deck's own include of OUT then fails with the path
+    echo "checks.sh: cannot create $outdir" >&2; exit 1; }
+}
+verdict() {  # verdict "lines..." -> OUT, atomically
+  printf '%s\n' "$1" > "$out.tmp.$$" && mv -f "$out.tmp.$$" "$out"
+}
+fail() {
+  msg=$(printf '%s' "$*" | tr '"#$' "'  ")
+  body="shell rm $out"
+  [ -n "$created" ] && body="$body
+shell rmdir$created"
+  # echo none: the ERROR line is also the last line of the log (not the echoed `quit`)
+  verdict "$body
+echo none
+print \"ERROR: $msg\"
+quit"
+  exit 0
+}
+isnum() { printf '%s' "$1" | grep -Eq '^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$'; }
+isint() { printf '%s' "$1" | grep -Eq '^[+]?[0-9]+$'; }
+cmp() { awk -v a="$1" -v b="$3" "BEGIN{exit !((a+0) $2 (b+0))}"; }
+need() {  # need NAME OP BOUND TEXT : NAME must be a number with NAME OP BOUND
+  x=$(get "$1")
+  isnum "$x" || fail "$1 = '$x' is not a number (allowed: $4)"
+  cmp "$x" "$2" "$3" || fail "$1 = $x is out of range (allowed: $4)"
+}

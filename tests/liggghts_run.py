@@ -185,6 +185,22 @@ def paper_eq1(v: float) -> float:
     return 0.1 - 0.15 * math.log10(100 * v)
 
 
+def incline_slide_ode(theta_deg: float, t_end: float, h: float = 1e-5) -> tuple:
+    """(x, v) at t_end of a block sliding from rest down an incline with the paper's mu(v):
+    dv/dt = g (sin theta - mu(v) cos theta), by RK4 with a fine step h [s]. From v = 0, mu(0) = 0.7:
+    above atan(0.7) the block starts at once."""
+    import math
+
+    s, c, g = math.sin(math.radians(theta_deg)), math.cos(math.radians(theta_deg)), 9.81
+    v, x = 0.0, 0.0
+    acc = lambda u: g * (s - paper_eq1(u) * c)  # noqa: E731
+    for _ in range(int(round(t_end / h))):
+        k1 = acc(v); k2 = acc(v + 0.5 * h * k1); k3 = acc(v + 0.5 * h * k2); k4 = acc(v + h * k3)
+        x += h * v + h * h / 6 * (k1 + k2 + k3)
+        v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return x, v
+
+
 def run_cpp_unit(source: str, workdir: Path) -> str:
     """Compile tests/cpp/<source> against src_contact_model/ (-Wall -Werror) and run it; its output
     must end its summary with ' 0 failed'. Returns the output."""

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from liggghts_run import DECKS, paper_eq1, run_cpp_unit, run_deck, thermo_blocks
+from liggghts_run import DECKS, incline_slide_ode, paper_eq1, run_cpp_unit, run_deck, thermo_blocks
 
 pytestmark = pytest.mark.engine
 
@@ -161,15 +161,8 @@ def test_block_slides_above_atan_mu_constant(liggghts, tmp_path):
 def test_block_slides_rate_dependent_as_ode(liggghts, tmp_path):
     theta = 36.0  # just above atan(0.7) = 34.99 deg: slow start, then mu(v) drops
     th = incline(tmp_path, theta, t_end=0.3)
-    s, c, g = math.sin(math.radians(theta)), math.cos(math.radians(theta)), 9.81
-    # dv/dt = g (sin - mu(v) cos) by RK4 with a fine step; sticking needs a seed speed:
     # the engine starts at v = 0 with mu(0) = 0.7 < tan(36 deg), so sliding starts at once
-    v, x, h = 0.0, 0.0, 1e-5
-    acc = lambda u: g * (s - paper_eq1(u) * c)  # noqa: E731
-    for _ in range(int(round(th["Time"][-1] / h))):
-        k1 = acc(v); k2 = acc(v + 0.5 * h * k1); k3 = acc(v + 0.5 * h * k2); k4 = acc(v + h * k3)
-        x += h * v + h * h / 6 * (k1 + k2 + k3)
-        v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    x, v = incline_slide_ode(theta, th["Time"][-1])
     # 1 %: the engine's mu uses the half-step velocity; the ODE is smooth except at the kinks
     assert th["vx"][-1] == pytest.approx(v, rel=1e-2)
     assert th["x"][-1] == pytest.approx(x, rel=1e-2)

@@ -22,7 +22,7 @@ from typing import Dict
 import numpy as np
 import pytest
 
-from liggghts_run import DECKS, REPO, paper_eq1, run_deck, thermo_blocks
+from liggghts_run import DECKS, REPO, incline_slide_ode, paper_eq1, run_deck, thermo_blocks
 
 pytestmark = pytest.mark.engine
 
@@ -290,13 +290,7 @@ def test_superquadric_block_slides_above_atan_mu_constant(liggghts_sq, tmp_path)
 def test_superquadric_block_slides_rate_dependent_as_ode(liggghts_sq, tmp_path):
     theta = 36.0
     th = sq_incline(liggghts_sq, tmp_path, theta, t_end=0.3)
-    s, c, g = math.sin(math.radians(theta)), math.cos(math.radians(theta)), 9.81
-    v, x, h = 0.0, 0.0, 1e-5
-    acc = lambda u: g * (s - paper_eq1(u) * c)  # noqa: E731
-    for _ in range(int(round(th["Time"][-1] / h))):
-        k1 = acc(v); k2 = acc(v + 0.5 * h * k1); k3 = acc(v + 0.5 * h * k2); k4 = acc(v + h * k3)
-        x += h * v + h * h / 6 * (k1 + k2 + k3)
-        v += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    x, v = incline_slide_ode(theta, th["Time"][-1])
     # 2 %: the clump's 1 % (half-step velocity, kinks of mu(v)) plus the rocking's 1 % above
     assert th["vx"][-1] == pytest.approx(v, rel=2e-2)
     assert th["x"][-1] == pytest.approx(x, rel=2e-2)

@@ -47,9 +47,14 @@ def summary_table(variants: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=cols).sort_values(["case", "variant"]).reset_index(drop=True)
 
 
+def rows_of(table: pd.DataFrame, case: str, variants: Sequence[str]) -> pd.DataFrame:
+    """The rows of one case and the given variants."""
+    return table[(table["case"] == case) & table["variant"].isin(list(variants))]
+
+
 def spread(table: pd.DataFrame, case: str, variants: Sequence[str], column: str) -> tuple[float, float]:
     """(min, max) of a column over the given variants of one case (NaN, NaN if none ran)."""
-    v = table[(table["case"] == case) & table["variant"].isin(variants)][column].dropna()
+    v = rows_of(table, case, variants)[column].dropna()
     return (float(v.min()), float(v.max())) if len(v) else (math.nan, math.nan)
 
 
@@ -75,7 +80,7 @@ def answer_lines(table: pd.DataFrame, case: str, baseline: str = "v0.02",
     v >= fast_speed when the drive is 5-50x slower, and would move with the drive; contact ringing
     moves with the dashpots; bump-driven events put force variance at the bump wavenumber.
     """
-    b = table[(table["case"] == case) & (table["variant"] == baseline)]
+    b = rows_of(table, case, [baseline])
     if b.empty:
         return [f"- {case}: the baseline variant {baseline} did not run."]
     b = b.iloc[0]
@@ -85,11 +90,11 @@ def answer_lines(table: pd.DataFrame, case: str, baseline: str = "v0.02",
                f"steady window; {_pct(b['diag_startup_share'])} of the run's contact dissipation is spent before "
                f"the window (lid drop {b['startup_lid_drop'] * 1e3:.2f} mm).")
     lo, hi = spread(table, case, drive, "f3_share_fast")
-    d = {v: table[(table["case"] == case) & (table["variant"] == v)]["f3_share_fast"] for v in drive}
+    d = {v: rows_of(table, case, [v])["f3_share_fast"] for v in drive}
     seq = ", ".join(f"{v}: {_pct(float(s.iloc[0]))}" for v, s in d.items() if len(s))
     out.append(f"- **drive-speed sliding** ({case}): the drive is {', '.join(v[1:] for v in drive)} m/s, all below "
                f"{fast_speed:g} m/s; window fast share by drive {seq} (range {_pct(lo)}–{_pct(hi)}).")
-    d = {v: table[(table["case"] == case) & (table["variant"] == v)] for v in damping}
+    d = {v: rows_of(table, case, [v]) for v in damping}
     seq = ", ".join(f"{v}: {_pct(float(s['f3_share_fast'].iloc[0]))} fast, viscous {_pct(float(s['diag_viscous_share_window'].iloc[0]))}"
                     for v, s in d.items() if len(s))
     out.append(f"- **contact ringing** ({case}): by damping variant {seq}.")

@@ -13,7 +13,7 @@ from typing import Any
 
 import yaml
 
-from .templates import block_props
+from .templates import block_props, superquadric_props
 
 REPO = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
@@ -186,6 +186,27 @@ def block_layout(config: dict, size: str) -> dict:
             "corner_radius": float(b.get("corner_radius") or props["corner_radius"]["default"])}
 
 
+def block_model(config: dict, size: str) -> str:
+    """Block model of a block size: block_sizes.<size>.block_model, clump | superquadric (default clump)."""
+    b = config["block_sizes"][size] or {}
+    return str(b.get("block_model") or _resolve("#/definitions/size")["properties"]["block_model"]["default"])
+
+
+def block_blockiness(config: dict, size: str) -> float:
+    """Superquadric blockiness of a block size (block_sizes.<size>.blockiness, default 8)."""
+    v = (config["block_sizes"][size] or {}).get("blockiness")
+    return float(v if v is not None else _resolve("#/definitions/size")["properties"]["blockiness"]["default"])
+
+
+def engine_binary(config: dict, size: str) -> str:
+    """The engine that runs a block size: engine.binary for clumps, engine.binary_superquadric (the
+    superquadric build, docs/superquadric.md) for superquadric blocks."""
+    e = config["engine"]
+    if block_model(config, size) == "superquadric":
+        return str(e.get("binary_superquadric") or schema_default("engine", "binary_superquadric"))
+    return str(e["binary"])
+
+
 def box_flange(config: dict) -> float:
     """Flange width of the shear box [m] (box.flange; inputs/lib/walls.in)."""
     return float(_get(config, "box", "flange"))
@@ -195,6 +216,12 @@ def block_geometry(config: dict, size: str) -> dict:
     """Geometry and mass of a block size's template as analysis/templates.py builds it from config:
     d (sphere diameter), t (thickness), nsph (spheres per block), mass, rbound, area."""
     b = config["block_sizes"][size]
+    if block_model(config, size) == "superquadric":
+        sp = superquadric_props(float(b["width"]), float(b["height"]), float(config["box"].get("thickness") or 0.0),
+                                float(config["material"]["density"]), block_blockiness(config, size),
+                                int(b["resolution"]), float(b["ratio"]))
+        sp.pop("pts")
+        return sp
     bp = block_props(float(b["width"]), float(b["height"]), int(b["resolution"]),
                                       float(b["ratio"]), float(config["box"].get("thickness") or 0.0),
                                       float(config["material"]["density"]), **block_layout(config, size))

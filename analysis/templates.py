@@ -38,6 +38,16 @@ Ft/Fn modulation of one sphere pair), and the sphere count.
 The out-of-plane thickness defaults to ``d`` (the sphere diameter), so mass = rho * a * b * d
 (rho = 917 kg/m3 unless ``--density``).
 
+Flat-faced blocks (``--block-model superquadric``, docs/superquadric.md): one superquadric per block,
+|x/(b/2)|^n + |y/(a/2)|^n + |z/(t/2)|^n = 1 with blockiness ``n`` (``--blockiness``, default 8), long
+side on x. ``templates.in`` then defines one ``fix particletemplate/superquadric`` (the deck turns each
+block about z after insertion) and ``pdd_blocks``; ``info.in`` the same variables as for a clump plus
+``blk_n``, ``blk_rho`` and ``blk_top``. The density is chosen so that the mass is rho * A * t, A the
+superellipse area 4 (a/2)(b/2) G(1+1/n)^2 / G(1+2/n) (the block a prism of its section, as the
+contacts see it: line contacts of thickness t); LIGGGHTS computes the mass from the 3D volume,
+V = 2 (a/2)(b/2)(t/2) e^2 B(e/2, e+1) B(e/2, e/2+1), e = 2/n. ``blk_d`` stays the grid's sphere diameter
+(the thickness default, the lid's thickness and the neighbour skin are those of the clumps).
+
 Sizes: ``small`` (0.02 x 0.03 m) and ``large`` (0.04 x 0.06 m) are presets (the committed
 inputs/templates/ are their output with the defaults); any other name needs ``--width`` (short side)
 and ``--height`` (long side), which also override a preset. The pipeline passes every value from
@@ -61,6 +71,9 @@ import numpy as np
 SIZES = {"small": (0.02, 0.03), "large": (0.04, 0.06)}   # presets: (short side a, long side b) [m]
 RHO_ICE = 917.0      # default density [kg/m3]
 LAYOUTS = ("grid", "perimeter")   # sphere layouts (module docstring)
+BLOCK_MODELS = ("clump", "superquadric")   # block models (module docstring; config block_sizes.<size>.block_model)
+BLOCKINESS_RANGE = (4.0, 10.0)   # allowed superquadric blockiness: >= 12 loses contacts (docs/superquadric.md)
+BLOCKINESS_DEFAULT = 8.0
 NROT = 12            # default number of orientations (also the maximum: see the module docstring)
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -127,6 +140,98 @@ def block_props(a, b, n, ratio, thickness=0.0, rho=RHO_ICE, layout="grid", corne
     t = thickness if thickness else d
     return dict(pts=pts, d=d, n=n, m=m, nsph=len(pts), t=t, mass=rho * a * b * t,
                 rbound=math.hypot(b / 2, a / 2), area=a * b, s_a=s_a, s_b=s_b, layout=layout)
+
+
+def _beta(x: float, y: float) -> float:
+    return math.gamma(x) * math.gamma(y) / math.gamma(x + y)
+
+
+def superellipse_area(a: float, b: float, n: float) -> float:
+    """Area [m2] of |x/(b/2)|^n + |y/(a/2)|^n <= 1 (a, b the short and long side)."""
+    return a * b * math.gamma(1.0 + 1.0 / n) ** 2 / math.gamma(1.0 + 2.0 / n)
+
+
+def superquadric_volume(hx: float, hy: float, hz: float, n: float) -> float:
+    """Volume [m3] of the superquadric of half-axes hx, hy, hz and blockiness n (both exponents), as
+    LIGGGHTS 3.8.0 computes it (math_extra_liggghts_superquadric.cpp, volume_superquadric)."""
+    e = 2.0 / n
+    return 2.0 * hx * hy * hz * e * e * _beta(0.5 * e, e + 1.0) * _beta(0.5 * e, 0.5 * e + 1.0)
+
+
+def superquadric_props(a, b, thickness=0.0, rho=RHO_ICE, blockiness=BLOCKINESS_DEFAULT, n=2, ratio=2.0):
+    """Geometry and mass of a superquadric block (module docstring): the keys of :func:`block_props`
+    (nsph 1, d the grid's sphere diameter of ``n`` and ``ratio``, t = thickness or d, mass = rho A t)
+    plus blockiness, density (the particle density that gives that mass from the 3D volume), top
+    (the largest height of the block above its centre at any orientation about z) and volume."""
+    lo, hi = BLOCKINESS_RANGE
+    if not lo <= blockiness <= hi:
+        raise ValueError(f"blockiness = {blockiness!r} is not allowed; allowed: {lo:g} <= blockiness <= {hi:g} "
+                         "(>= 12 loses contacts, docs/superquadric.md)")
+    _, d, _, _ = grid(a, b, n, ratio)
+    t = thickness if thickness else d
+    area = superellipse_area(a, b, blockiness)
+    vol = superquadric_volume(b / 2, a / 2, t / 2, blockiness)
+    mass = rho * area * t
+    # the block's reach above its centre, over all angles: the superellipse's support function maximum
+    th = np.linspace(0.0, 0.5 * math.pi, 2001)
+    c, s_ = np.cos(th), np.sin(th)
+    r = (np.abs(c / (b / 2)) ** blockiness + np.abs(s_ / (a / 2)) ** blockiness) ** (-1.0 / blockiness)
+    top = float(np.max(r))     # the farthest boundary point from the centre (the corner's)
+    return dict(pts=np.zeros((1, 2)), d=d, n=1, m=1, nsph=1, t=t, mass=mass, rbound=math.hypot(b / 2, a / 2),
+                area=area, s_a=0.0, s_b=0.0, layout="superquadric", blockiness=float(blockiness),
+                density=mass / vol, top=top, volume=vol)
+
+
+def write_superquadric(size, thickness, outroot, width, height, rho=RHO_ICE, blockiness=BLOCKINESS_DEFAULT,
+                       n=2, ratio=2.0, quiet=False):
+    """Write the template folder ``<outroot>/<size>_sq<blockiness>`` of a superquadric block."""
+    a, b = float(width), float(height)
+    if not 0 < a <= b:
+        raise SystemExit(f"make_templates: need 0 < width (short side, {a:g}) <= height (long side, {b:g})")
+    try:
+        sp = superquadric_props(a, b, thickness, rho, blockiness, n, ratio)
+    except ValueError as e:
+        raise SystemExit(f"make_templates: {e}")
+    name = f"{size}_sq{blockiness:g}"
+    out = os.path.join(outroot, name)
+    os.makedirs(out, exist_ok=True)
+    t = sp["t"]
+    flags = f"--size {size} --block-model superquadric --blockiness {blockiness:g}" + \
+        (f" --thickness {thickness:g}" if thickness else "") + f" --width {a:g} --height {b:g}" + \
+        (f" --density {rho:g}" if rho != RHO_ICE else "")
+    lines = [
+        f"# generated by tools/make_templates.py {flags}",
+        f"# superquadric block {b:g} x {a:g} x {t:.6g} m (long side on x), blockiness {blockiness:g}; mass "
+        f"{sp['mass']:.6g} kg = rho {rho:g} x superellipse area {sp['area']:.6g} m2 x thickness;",
+        f"# particle density {sp['density']:.10g} kg/m3 gives that mass from the 3D volume {sp['volume']:.6g} m3.",
+        "# needs: variables tmpl_seed_1, dist_seed (inputs/lib/seeds.in); atom type 1. Orientation: the deck.",
+        f"fix pts1 all particletemplate/superquadric ${{tmpl_seed_1}} atom_type 1 density constant {sp['density']:.10g} "
+        f"shape constant {b / 2:.10g} {a / 2:.10g} {t / 2:.10g} blockiness constant {blockiness:g} {blockiness:g}",
+        "fix pdd_blocks all particledistribution/discrete/numberbased ${dist_seed} 1 pts1 1.0",
+    ]
+    with open(os.path.join(out, "templates.in"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    with open(os.path.join(out, "info.in"), "w") as f:
+        f.write(f"# generated by tools/make_templates.py: template info for {name}\n")
+        f.write(f"variable blk_a equal {a:.10g}     # short side [m]\n")
+        f.write(f"variable blk_b equal {b:.10g}     # long side [m]\n")
+        f.write(f"variable blk_d equal {sp['d']:.10g}     # length scale [m]: the grid clump's sphere diameter (lid thickness, skin)\n")
+        f.write(f"variable blk_t equal {t:.10g}     # out-of-plane thickness [m]\n")
+        f.write(f"variable blk_mass equal {sp['mass']:.10g}  # block mass [kg]\n")
+        f.write("variable blk_nsph equal 1    # particles per block\n")
+        f.write(f"variable blk_rbound equal {sp['rbound']:.10g}  # bounding radius [m]\n")
+        f.write(f"variable blk_area equal {sp['area']:.10g}  # true area [m2] (superellipse)\n")
+        f.write(f"variable blk_n equal {blockiness:g}    # blockiness [-]\n")
+        f.write(f"variable blk_rho equal {sp['density']:.10g}  # particle density [kg/m3] (mass = rho A t)\n")
+        f.write(f"variable blk_top equal {sp['top']:.10g}  # largest reach of the block from its centre [m]\n")
+    txt = (f"{name}: superquadric, blockiness {blockiness:g}, t={t * 1e3:.3f} mm, mass={sp['mass'] * 1e3:.4f} g; "
+           f"area {sp['area'] * 1e4:.4f} cm2 vs {a * b * 1e4:.4f} cm2 ({100 * (sp['area'] / (a * b) - 1):+.2f} %), "
+           "flat faces (no bumps)")
+    with open(os.path.join(out, "shape.txt"), "w") as f:
+        f.write(txt + "\n")
+    if not quiet:
+        print(txt)
+    return dict(name=name, **{k: v for k, v in sp.items() if k != "pts"})
 
 
 def _gap_area(s, r):
@@ -315,6 +420,10 @@ def main(argv=None):
                    help="grid: n x m spheres filling the block; perimeter: spheres on the perimeter only")
     p.add_argument("--corner-radius", type=float, default=0.0,
                    help="perimeter layout: sphere radius = corner radius [m] (0 = the grid's d / 2)")
+    p.add_argument("--block-model", choices=BLOCK_MODELS, default="clump",
+                   help="clump: multisphere templates (the layouts above); superquadric: one flat-faced body")
+    p.add_argument("--blockiness", type=float, default=BLOCKINESS_DEFAULT,
+                   help=f"superquadric blockiness n, {BLOCKINESS_RANGE[0]:g}..{BLOCKINESS_RANGE[1]:g} (default {BLOCKINESS_DEFAULT:g})")
     p.add_argument("--out", default=os.path.join(ROOT, "inputs", "templates"))
     p.add_argument("--report", action="store_true", help="print the shape table, write nothing")
     args = p.parse_args(argv)
@@ -324,6 +433,14 @@ def main(argv=None):
               layout=args.layout, corner_radius=args.corner_radius)
 
     def write_all(outroot):
+        if args.block_model == "superquadric":
+            for s in args.size:
+                a0, b0 = SIZES.get(s, (None, None))
+                w, h = args.width or a0, args.height or b0
+                if w is None or h is None:
+                    raise SystemExit(f"make_templates: size {s!r} is not a preset ({sorted(SIZES)}): give --width and --height")
+                write_superquadric(s, args.thickness, outroot, w, h, args.density, args.blockiness, args.n[0], args.ratio)
+            return
         for s in args.size:
             for n in args.n:
                 write_block(s, n, args.ratio, args.thickness, outroot, **kw)

@@ -58,6 +58,11 @@ definitions:
       # (0 = the grid's, from resolution and ratio)
       layout: {type: string, enum: [grid, perimeter], default: grid}
       corner_radius: {type: number, minimum: 0, default: 0.0}
+      # block model (docs/superquadric.md): clump = multisphere templates (layout, resolution, ratio);
+      # superquadric = one flat-faced superquadric per block, blockiness n (>= 12 loses contacts), run by
+      # the superquadric engine build (engine.binary_superquadric)
+      block_model: {type: string, enum: [clump, superquadric], default: clump}
+      blockiness: {type: number, minimum: 4, maximum: 10, default: 8}
       # templates 180/N degrees apart; at most 12: multisphere types 1..12 are the blocks' (13 is the
       # lid's, inputs/lib/lid_template.in) and inputs/lib/seeds.in has 12 block template seeds
       orientations: {type: integer, minimum: 1, maximum: 12, default: 12}
@@ -247,6 +252,10 @@ properties:
     required: [binary, mpi_ranks, normal_model, tangential_model, energy]
     properties:
       binary: {type: string}
+      binary_superquadric:
+        type: string
+        default: bin/liggghts-superquadric
+        description: "the engine of block sizes with block_model superquadric (bash engine/build.sh superquadric)"
       normal_model: {type: string, enum: [evp, hooke/stiffness, hertz/stiffness]}
       tangential_model: {type: string, enum: [rate_dependent, history]}
       energy: {type: boolean}

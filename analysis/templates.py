@@ -42,7 +42,7 @@ Flat-faced blocks (``--block-model superquadric``, docs/superquadric.md): one su
 |x/(b/2)|^n + |y/(a/2)|^n + |z/(t/2)|^n = 1 with blockiness ``n`` (``--blockiness``, default 8), long
 side on x. ``templates.in`` then defines one ``fix particletemplate/superquadric`` (the deck turns each
 block about z after insertion) and ``pdd_blocks``; ``info.in`` the same variables as for a clump plus
-``blk_n``, ``blk_rho`` and ``blk_top``. The density is chosen so that the mass is rho * A * t, A the
+``blk_n``, ``blk_rho``, ``blk_top`` and ``blk_vfac`` (V / product of the half-axes). The density is chosen so that the mass is rho * A * t, A the
 superellipse area 4 (a/2)(b/2) G(1+1/n)^2 / G(1+2/n) (the block a prism of its section, as the
 contacts see it: line contacts of thickness t); LIGGGHTS computes the mass from the 3D volume,
 V = 2 (a/2)(b/2)(t/2) e^2 B(e/2, e+1) B(e/2, e/2+1), e = 2/n. ``blk_d`` stays the grid's sphere diameter
@@ -224,6 +224,8 @@ def write_superquadric(size, thickness, outroot, width, height, rho=RHO_ICE, blo
         f.write(f"variable blk_n equal {blockiness:g}    # blockiness [-]\n")
         f.write(f"variable blk_rho equal {sp['density']:.10g}  # particle density [kg/m3] (mass = rho A t)\n")
         f.write(f"variable blk_top equal {sp['top']:.10g}  # largest reach of the block from its centre [m]\n")
+        f.write(f"variable blk_vfac equal {superquadric_volume(1.0, 1.0, 1.0, blockiness):.12g}  "
+                "# superquadric volume / product of the half-axes (blockiness blk_n) [-]\n")
     txt = (f"{name}: superquadric, blockiness {blockiness:g}, t={t * 1e3:.3f} mm, mass={sp['mass'] * 1e3:.4f} g; "
            f"area {sp['area'] * 1e4:.4f} cm2 vs {a * b * 1e4:.4f} cm2 ({100 * (sp['area'] / (a * b) - 1):+.2f} %), "
            "flat faces (no bumps)")

@@ -36,14 +36,19 @@ lib=$root/inputs/lib
 # engine/build.sh installs <prefix>/bin/ENGINE_KEY next to bin/liggghts (and lib/libliggghts.so);
 # the running binary is found from /proc, so a hand user gets the key without typing it and a
 # packing made by another binary (Debian's, an older build) is told apart.
-engine_key() {
-  pid=$PPID
+engine_proc() {  # sets exe (the running engine binary) and so (its libliggghts.so, if any)
+  pid=$PPID exe=
   while [ "$pid" -gt 1 ] 2>/dev/null; do
     exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
     case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
       *) break ;; esac
   done
   so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
+}
+engine_proc
+# the superquadric build (engine/build.sh superquadric) has our fix planar/constraint compiled in
+engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
+engine_key() {
   for f in ${so:+"$(dirname "$so")/../bin/ENGINE_KEY"} "$(dirname "${exe:-/}")/ENGINE_KEY"; do
     [ -r "$f" ] && { head -n 1 "$f"; return; }
   done
@@ -81,6 +86,16 @@ if [ "$mode" = values ]; then
   [ "$ts" = "$tm" ] || convert=1
   x=$(get energy)
   case "$x" in 0|1) ;; *) fail "energy = $x is not allowed (allowed: 0 = no fix contact/energy, 1 = fix contact/energy)";; esac
+  # block model: the templates in tdir must be of it, and the engine must build it
+  bm=$(get block_model)
+  case "$bm" in clump|superquadric) ;; *)
+    fail "block_model = $bm is not allowed (allowed: clump = multisphere clumps, superquadric = flat-faced superquadric blocks; inputs/lib/block_<model>.in)";; esac
+  if grep -qs '^variable blk_n ' "$tdir/info.in"; then tmodel=superquadric; else tmodel=clump; fi
+  [ "$tmodel" = "$bm" ] || fail "block_model = $bm, but tdir = $tdir holds $tmodel templates (superquadric ones: tools/make_templates.py --block-model superquadric; or -var block_model $tmodel)"
+  if [ "$bm" = superquadric ]; then
+    engine_has_superquadric || fail "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric, made by bash engine/build.sh superquadric); this engine (${exe:-unknown}) has no superquadric atom style"
+    need sq_spin ">=" 0 "a number >= 0 (rad/s)"
+  fi
   x=$(get integrator)
   case "$x" in planar) ms_style=multisphere/planar;; multisphere) ms_style=multisphere;; *)
     fail "integrator = $x is not allowed (allowed: planar = fix multisphere/planar, multisphere = stock fix multisphere)";; esac

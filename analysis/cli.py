@@ -31,7 +31,8 @@ def cmd_templates(a) -> int:
         cmd = [sys.executable, a.tool, "--size", a.size, "--n", str(a.n), "--ratio", str(a.ratio), "--out", str(tmp)]
         if a.thickness:
             cmd += ["--thickness", str(a.thickness)]
-        for flag in ("width", "height", "density", "orientations", "layout", "corner_radius"):
+        for flag in ("width", "height", "density", "orientations", "layout", "corner_radius", "block_model",
+                     "blockiness"):
             if getattr(a, flag) is not None:
                 cmd += [f"--{flag.replace('_', '-')}", str(getattr(a, flag))]
         subprocess.check_call(cmd)
@@ -205,6 +206,9 @@ def main(argv=None) -> int:
     s.add_argument("--layout", default=None, help="grid | perimeter (config block_sizes.<size>.layout)")
     s.add_argument("--corner-radius", dest="corner_radius", type=float, default=None,
                    help="[m] (config block_sizes.<size>.corner_radius)")
+    s.add_argument("--block-model", dest="block_model", default=None,
+                   help="clump | superquadric (config block_sizes.<size>.block_model)")
+    s.add_argument("--blockiness", type=float, default=None, help="superquadric blockiness (config block_sizes.<size>.blockiness)")
     s.add_argument("--out", required=True)
     s.set_defaults(func=cmd_templates)
 

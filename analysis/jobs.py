@@ -122,7 +122,7 @@ def _g(x) -> str:
 
 def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     """Variables shared by pack.in and shear.in (names from inputs/lib/vars.in, docs/decks.md)."""
-    from .config import box_flange, schema_default, size_dt
+    from .config import block_model, box_flange, schema_default, size_dt
 
     b = config["block_sizes"][size]
     m = config["material"]
@@ -149,7 +149,8 @@ def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
         "tangential_model": e["tangential_model"],
         "energy": int(bool(e["energy"])),
         "integrator": e.get("integrator", schema_default("engine", "integrator")),
-    } | ({"zwall": _g(float(config["box"]["wall_half_depth"]))} if config["box"].get("wall_half_depth") else {})
+    } | ({"zwall": _g(float(config["box"]["wall_half_depth"]))} if config["box"].get("wall_half_depth") else {}) \
+      | ({"block_model": "superquadric"} if block_model(config, size) == "superquadric" else {})
 
 
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:

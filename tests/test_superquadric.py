@@ -197,6 +197,10 @@ def test_spinning_block_keeps_lz(liggghts_sq, tmp_path, wz):
         expected = math.radians(10.0) + wz * step * dt
         # the implicit quaternion update is exact for a fixed axis up to round-off: 1e-9 rad
         assert phi == pytest.approx(expected, abs=1e-9)
+        # compute planar/angle (the decks' lid angle): the same angle wrapped to (-pi, pi]
+        wrapped = math.remainder(expected, 2 * math.pi)
+        assert -math.pi < f["c_ang"] <= math.pi
+        assert f["c_ang"] == pytest.approx(wrapped, abs=1e-9)
 
 
 def test_planar_constraint_must_be_the_last_force_fix(liggghts_sq, tmp_path):

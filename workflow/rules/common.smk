@@ -13,8 +13,8 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from analysis.config import (ConfigError, block_geometry, block_layout, block_orientations, check_config,
-                             resolve_auto_dt, specimen_selection)
+from analysis.config import (ConfigError, block_blockiness, block_geometry, block_layout, block_model,
+                             block_orientations, check_config, engine_binary, resolve_auto_dt, specimen_selection)
 from analysis.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -27,6 +27,7 @@ config.update(resolve_auto_dt(config))   # dt: auto -> the number from the stabi
 
 CASES, SIZES, SEEDS = config["cases"], config["sizes"], config["seeds"]
 ENGINE = config["engine"]["binary"]
+ENGINE_SQ = config["engine"]["binary_superquadric"]   # the superquadric build (block_model superquadric)
 PY = sys.executable          # the environment's interpreter, never a bare python3
 RES = config.get("results", "results")   # output root (config key results)
 RUN = "{size}/seed{seed}/{case}"
@@ -44,6 +45,11 @@ wildcard_constraints:
 
 def runs():
     return [dict(case=c, size=s, seed=k) for s in SIZES for k in SEEDS for c in CASES]
+
+
+def engine_for(wc):
+    """The engine of a block size: the plain build for clumps, the superquadric build for superquadric blocks."""
+    return engine_binary(config, wc.size)
 
 
 def res(rule_name, key):

@@ -19,6 +19,8 @@ rule templates:
         orientations=lambda wc: block_orientations(config, wc.size),
         layout=lambda wc: block_layout(config, wc.size)["layout"],
         corner_radius=lambda wc: block_layout(config, wc.size)["corner_radius"],
+        block_model=lambda wc: block_model(config, wc.size),
+        blockiness=lambda wc: f"{block_blockiness(config, wc.size):g}",
         density=config["material"]["density"],
         thickness=config["box"]["thickness"],
         out=lambda wc, output: str(Path(output.tin).parent),
@@ -31,12 +33,13 @@ rule templates:
         "{params.py} -m analysis.cli templates --size {wildcards.size} --n {params.n} --ratio {params.ratio} "
         "--width {params.width} --height {params.height} --density {params.density} "
         "--orientations {params.orientations} --thickness {params.thickness} --layout {params.layout} "
-        "--corner-radius {params.corner_radius} --out {params.out} > {log} 2>&1"
+        "--corner-radius {params.corner_radius} --block-model {params.block_model} --blockiness {params.blockiness} "
+        "--out {params.out} > {log} 2>&1"
 
 
 rule pack:
     input:
-        engine=ENGINE,
+        engine=engine_for,
         deck="inputs/pack.in",
         lib=sorted(str(p) for p in Path("inputs/lib").glob("*.in")),
         tin=f"{RES}/templates/{{size}}/templates.in",
@@ -61,7 +64,7 @@ rule pack:
 
 rule shear:
     input:
-        engine=ENGINE,
+        engine=engine_for,
         deck="inputs/shear.in",
         lib=sorted(str(p) for p in Path("inputs/lib").glob("*.in")),
         pack=f"{RES}/pack/{{size}}/seed{{seed}}/complete.json",

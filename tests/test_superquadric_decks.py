@@ -151,3 +151,15 @@ def test_block_model_must_match_templates_and_engine(sq, tmp_path):
         assert "ERROR: block_model = superquadric needs the superquadric engine build" in out
     for d in ("a", "b", "c"):
         assert not (tmp_path / d / "pack.restart").exists()
+
+
+def test_shear_refuses_a_packing_of_another_contact_moment_model(sq, tmp_path):
+    """sq_rolling sets the restart's contact-history layout: a shear with another value than its packing
+    is refused by the packing record (LIGGGHTS itself would stop later, naming only its history model)."""
+    r = tmp_path / "run"
+    out = deck(SQ, "shear.in", r, {**sq["v"], "pack_dir": sq["pack"], "run_dir": r, "mu": "0.4",
+                                    "sq_rolling": "off"}, check=False)
+    assert "ERROR: packing" in out and "was made with sq_rolling=face, this shear has sq_rolling=off" in out
+    out = deck(SQ, "shear.in", r, {**sq["v"], "pack_dir": sq["pack"], "run_dir": r, "mu": "0.4",
+                                    "sq_rolling": "none"}, check=False)
+    assert "ERROR: sq_rolling = none is not allowed (allowed: face" in out

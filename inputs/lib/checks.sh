@@ -95,6 +95,8 @@ if [ "$mode" = values ]; then
   if [ "$bm" = superquadric ]; then
     engine_has_superquadric || fail "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric, made by bash engine/build.sh superquadric); this engine (${exe:-unknown}) has no superquadric atom style"
     need sq_spin ">=" 0 "a number >= 0 (rad/s)"
+    x=$(get sq_rolling)
+    case "$x" in face|off) ;; *) fail "sq_rolling = $x is not allowed (allowed: face = the flat face's moment, off = a single contact point)";; esac
   fi
   x=$(get integrator)
   case "$x" in planar) ms_style=multisphere/planar;; multisphere) ms_style=multisphere;; *)
@@ -139,6 +141,8 @@ if [ "$mode" = values ]; then
         echo "variable pack_$n string $(get "$n")"
       done
       awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph)$/ {print "variable pack_" $2 " string " $4}' "$tdir/info.in"
+      # superquadric packings also record their contact moment model (it sets the restart's history layout)
+      [ "$bm" = superquadric ] && echo "variable pack_sq_rolling string $(get sq_rolling)"
       echo "variable pack_engine_key string $key"
     } > "$outdir/.pack_vars.pending"
   fi
@@ -164,8 +168,10 @@ pd=$(get pack_dir)
 rec=$pd/pack_vars.in
 eval "$(awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph)$/ {print "v_" $2 "=" $4}' "$(get tdir)/info.in")"
 v_engine_key=$(get engine_key)
+SQV=
+grep -qs '^variable blk_n ' "$(get tdir)/info.in" && SQV=sq_rolling   # superquadric blocks
 for n in size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model \
-         blk_a blk_b blk_d blk_t blk_nsph engine_key; do
+         blk_a blk_b blk_d blk_t blk_nsph engine_key $SQV; do
   a=$(recval "$rec" "pack_$n") b=$(get "$n")
   same "$a" "$b" || fail "packing $pd was made with $n=$a, this shear has $n=$b (pack and shear must share size, template, seed, geometry, contact model and engine; see $rec)"
 done
@@ -173,7 +179,7 @@ done
 RUNV="size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model blk_a blk_b blk_d
       blk_t blk_nsph engine_key pack_dir mu mu_slow mu_fast v_low v_high v_shear dt sigma_n rho g zeta kn_pa kt_pa
       plastic_pa tdamp energy ts_dt hist_every recon recon_min recon_max t_vramp tangential_shear rs_mu0 rs_A rs_B rs_V0
-      rs_Dc rs_tc rs_law rs_mu_max rs_v_init"
+      rs_Dc rs_tc rs_law rs_mu_max rs_v_init $SQV"
 v_pack_dir=$(cd "$pd" && pwd -P)
 rd=$(get run_dir)
 rv=$rd/restart/run_vars.in

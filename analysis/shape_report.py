@@ -86,6 +86,19 @@ def packing(res: Path, size: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def energy_closure(res: Path, size: str, cases: list[str] | None = None) -> pd.DataFrame:
+    """Energy books of each shear run (tables/runs.csv: budget_closure_fraction = (work in - change of
+    stored - dissipated) / work in over the run; analysis/metrics.py): seed, case, closure."""
+    f = res / "tables" / "runs.csv"
+    if not f.exists():
+        return pd.DataFrame(columns=["seed", "case", "closure"])
+    t = pd.read_csv(f)
+    t = t[t["size"] == size]
+    if cases is not None:
+        t = t[t["case"].isin(cases)]
+    return pd.DataFrame({"seed": t["seed"], "case": t["case"], "closure": t["budget_closure_fraction"]})
+
+
 def bump_period(config: dict, size: str) -> float:
     """Sphere spacing along a clump's long side [m] (the period one face's bumps present); NaN else."""
     if block_model_of(config, size) != "clump":
@@ -262,6 +275,22 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     L += ["Wall and CPU times are Snakemake's benchmark of each shear job on the shared 2-core machine (other "
           "jobs running; CPU time depends less on the load): compare them between models only roughly. "
           "φ = the packing's solid area fraction (pack_info.csv).", ""]
+    # ---- energy books
+    L += ["## Energy books", "",
+          "Closure of each shear run's energy books, (work in − change of stored − dissipated) / work in over the run "
+          "(analysis/metrics.py; the campaign's clumps close to 0.1 %). A model whose books do not close creates or "
+          "loses energy that the contact tallies do not see: its dissipation histograms (Fig. 5, finding 3) then "
+          "include that energy, and its forces the agitation it causes.", ""]
+    rows = []
+    for m in names:
+        e = models[m].get("energy")
+        if e is None or not len(e):
+            rows.append([m, 0, "n/a", "n/a", "n/a"])
+            continue
+        c = e["closure"].astype(float) * 100
+        by_case = "; ".join(f"{k} {_fmt(g.median())}" for k, g in c.groupby(e["case"]))
+        rows.append([m, len(e), f"{_fmt(c.min())} … {_fmt(c.max())}", _fmt(c.abs().median()), by_case])
+    L += _table(["model", "shear runs", "closure range [%]", "median |closure| [%]", "median per case [%]"], rows)
     # ---- findings
     L += ["## Findings per block model", ""]
     keys = {1: [f"force_ratio {sp['reference']}/{c}" for c in sp["compared"]],
@@ -343,6 +372,7 @@ def collect(config: dict, name: str, size: str, roughness_root: Path) -> dict:
             "roughness": roughness_rows(roughness_root, size, name),
             "findings": json.loads(fj.read_text()) if fj.exists() else None,
             "costs": run_costs(res, size, config["cases"]), "packing": packing(res, size), "bump_period": period,
+            "energy": energy_closure(res, size, config["cases"]),
             "alignment": alignment_rows(res, config, size, period) if np.isfinite(period) else []}
 
 

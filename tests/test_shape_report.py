@@ -94,8 +94,19 @@ def test_the_study_command_writes_a_report_from_what_has_run(tmp_path):
                        cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-3000:]
     md = out.read_text()
-    for section in ("## The block models", "## Roughness", "## Cost per run", "## Findings per block model",
+    for section in ("## The block models", "## Roughness", "## Cost per run", "## Energy books", "## Findings per block model",
                     "## Do the sawtooth's force drops come at the bump period?"):
         assert section in md
     assert "| smooth | clump | perimeter | 24 |" in md
     assert out.with_suffix(".json").exists()
+
+
+def test_energy_closure_reads_the_runs_table(tmp_path):
+    """Each run's closure of its energy books, for one size and the study's cases only."""
+    (tmp_path / "tables").mkdir()
+    (tmp_path / "tables" / "runs.csv").write_text(
+        "size,seed,case,budget_closure_fraction\nlarge,1,ratedep,-0.14\nlarge,2,mu0.4,0.0003\n"
+        "small,1,ratedep,0.5\nlarge,1,ratestate,0.2\n")
+    e = SR.energy_closure(tmp_path, "large", ["ratedep", "mu0.4"])
+    assert sorted(zip(e["seed"], e["case"], e["closure"])) == [(1, "ratedep", -0.14), (2, "mu0.4", 0.0003)]
+    assert len(SR.energy_closure(tmp_path / "none", "large")) == 0

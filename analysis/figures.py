@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle, Rectangle  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
 from .config import case_params, case_style, fig4_panels  # noqa: E402
 from .friction import friction_coefficient  # noqa: E402
@@ -83,14 +83,34 @@ def fig1_friction_law(config: dict, prefix: str | Path) -> None:
 
 
 # ----------------------------------------------------------------------------- Fig 2
+def superquadric_outline(x: float, y: float, hx: float, hy: float, n: float, theta: float,
+                         npts: int = 96) -> np.ndarray:
+    """In-plane outline of a superquadric block (|u/hx|^n + |v/hy|^n = 1 in its body frame, turned by
+    theta about z, centred at x, y): an (npts, 2) polygon [m]."""
+    t = np.linspace(0.0, 2.0 * np.pi, npts, endpoint=False)
+    c, s = np.cos(t), np.sin(t)
+    u = hx * np.sign(c) * np.abs(c) ** (2.0 / n)
+    v = hy * np.sign(s) * np.abs(s) ** (2.0 / n)
+    ct, st = np.cos(theta), np.sin(theta)
+    return np.column_stack([x + ct * u - st * v, y + st * u + ct * v])
+
+
 def _draw_specimen(ax, snap, box: dict, disp: float, lid_y: float | None, title: str) -> None:
     step, atoms, bounds = snap
-    r = atoms["radius"].to_numpy(float) if "radius" in atoms else np.full(len(atoms), 0.005)
-    mol = atoms["mol"].to_numpy() if "mol" in atoms else np.zeros(len(atoms))
-    circles = [Circle((x, y), rr) for x, y, rr in zip(atoms["x"], atoms["y"], r)]
     cmap = plt.get_cmap("tab20")
-    colors = [cmap(int(m) % 20) for m in mol]
-    ax.add_collection(PatchCollection(circles, facecolor=colors, edgecolor="k", linewidths=0.2))
+    if "shapex" in atoms:
+        # superquadric blocks (docs/superquadric.md): their outlines, coloured by atom id
+        theta = 2.0 * np.arctan2(atoms["quat4"].to_numpy(float), atoms["quat1"].to_numpy(float))
+        polys = [Polygon(superquadric_outline(x, y, hx, hy, n, th)) for x, y, hx, hy, n, th in
+                 zip(atoms["x"], atoms["y"], atoms["shapex"], atoms["shapey"], atoms["blockiness2"], theta)]
+        colors = [cmap(int(i) % 20) for i in atoms["id"]]
+        ax.add_collection(PatchCollection(polys, facecolor=colors, edgecolor="k", linewidths=0.2))
+    else:
+        r = atoms["radius"].to_numpy(float) if "radius" in atoms else np.full(len(atoms), 0.005)
+        mol = atoms["mol"].to_numpy() if "mol" in atoms else np.zeros(len(atoms))
+        circles = [Circle((x, y), rr) for x, y, rr in zip(atoms["x"], atoms["y"], r)]
+        colors = [cmap(int(m) % 20) for m in mol]
+        ax.add_collection(PatchCollection(circles, facecolor=colors, edgecolor="k", linewidths=0.2))
     L, H = box["length"], box["height"]
     x0, y0 = box.get("x0", 0.0), box.get("y0", 0.0)
     ax.add_patch(Rectangle((x0, y0), L, H / 2, fill=False, lw=1.5, color="k"))

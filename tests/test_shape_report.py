@@ -110,3 +110,15 @@ def test_energy_closure_reads_the_runs_table(tmp_path):
     e = SR.energy_closure(tmp_path, "large", ["ratedep", "mu0.4"])
     assert sorted(zip(e["seed"], e["case"], e["closure"])) == [(1, "ratedep", -0.14), (2, "mu0.4", 0.0003)]
     assert len(SR.energy_closure(tmp_path / "none", "large")) == 0
+
+
+def test_superquadric_outline_is_the_superellipse():
+    """Fig. 2's outline of a superquadric block: every vertex on |u/hx|^n + |v/hy|^n = 1 in the body
+    frame, the extreme points at the half-axes, turned by theta."""
+    from analysis.figures import superquadric_outline
+    p = superquadric_outline(0.1, 0.2, 0.03, 0.02, 8.0, 0.0)
+    u, v = p[:, 0] - 0.1, p[:, 1] - 0.2
+    np.testing.assert_allclose(np.abs(u / 0.03) ** 8 + np.abs(v / 0.02) ** 8, 1.0, rtol=1e-12)
+    assert u.max() == pytest.approx(0.03, rel=1e-12) and v.max() == pytest.approx(0.02, rel=1e-12)
+    q = superquadric_outline(0.0, 0.0, 0.03, 0.02, 8.0, math.pi / 2)
+    assert q[:, 1].max() == pytest.approx(0.03, rel=1e-12) and q[:, 0].max() == pytest.approx(0.02, rel=1e-12)

@@ -4,7 +4,7 @@
   ``segment`` m, half overlapping, linear trend removed per segment), in cycles per metre of shear,
   to compare with the clump **bump wavenumber** 1 / (sphere spacing along a block's long side):
   5.6 mm (small) and 11.1 mm (large) with today's templates, from the template geometry
-  (:func:`bump_spacing`, the same grid as :mod:`analysis.templates`).
+  (:func:`bump_spacing`, the template geometry of :mod:`analysis.templates`).
 * **Energy shares**: the viscous share of the dissipation, the start-up share (dissipated before the
   window start), and the share of the paper measure at v >= fast_speed (:func:`analysis.fig5.energy_share_above`).
 * **Start-up**: the lid's drop and the kinetic-energy peak (the collapse when the friction switches
@@ -17,16 +17,20 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .templates import grid
+from .templates import block_props
 
 
 # ----------------------------------------------------------------------------- geometry
-def bump_spacing(width: float, height: float, resolution: int, ratio: float) -> float:
+def bump_spacing(width: float, height: float, resolution: int, ratio: float, layout: str = "grid",
+                 corner_radius: float = 0.0, block_model: str = "clump") -> float:
     """Sphere spacing [m] along a block's long side: the period of the bumps one clump face presents
-    to another sliding along it (analysis.templates.grid; small 2 x 3 cm: 5.56 mm, large: 11.1 mm)."""
-    pts, _d, _n, m = grid(float(width), float(height), int(resolution), float(ratio))
-    xs = np.unique(np.round(pts[:, 0], 12))
-    return float(np.diff(xs).mean()) if m > 1 else float("nan")
+    to another sliding along it (analysis.templates.block_props, either layout; small 2 x 3 cm grid:
+    5.56 mm, large: 11.1 mm). NaN for a flat-faced block (block_model superquadric) or one sphere row."""
+    if block_model != "clump":
+        return float("nan")
+    bp = block_props(float(width), float(height), int(resolution), float(ratio), layout=layout,
+                     corner_radius=float(corner_radius))
+    return float(bp["s_b"]) if bp["m"] > 1 else float("nan")
 
 
 # ----------------------------------------------------------------------------- spectrum

@@ -258,7 +258,9 @@ def run_diagnostics(ts: pd.DataFrame, window: dict, block: dict | None, diag: di
     d = ts["displacement"].to_numpy(float)
     w0, w1 = float(window["start"]), float(window["end"])
     out: dict = {"window": [w0, w1]}
-    spacing = D.bump_spacing(block["width"], block["height"], block["resolution"], block["ratio"]) if block else float("nan")
+    spacing = (D.bump_spacing(block["width"], block["height"], block["resolution"], block["ratio"],
+                              block.get("layout") or "grid", block.get("corner_radius") or 0.0,
+                              block.get("block_model") or "clump") if block else float("nan"))
     out["bump_spacing"] = spacing
     out["bump_wavenumber"] = 1.0 / spacing if spacing == spacing else float("nan")
     try:

@@ -9,6 +9,10 @@ from analysis.fig5 import EnergyMap, band_fraction, energy_share_above
 def test_bump_spacing_from_the_template_grid():
     """Sphere spacing along the long side: (b - d) / (m - 1) with d = 2/3 a for resolution 2, ratio 2."""
     assert D.bump_spacing(0.04, 0.06, 2, 2) == pytest.approx((0.06 - 0.08 / 3) / 3, rel=1e-9)   # 11.1 mm
+    # the perimeter layout's own spacing (smooth clumps: 24 spheres of r 10 mm, ratio 4: 5 mm), and none
+    # for flat faces
+    assert D.bump_spacing(0.04, 0.06, 2, 4, "perimeter", 0.01) == pytest.approx(0.005, rel=1e-9)
+    assert np.isnan(D.bump_spacing(0.04, 0.06, 2, 2, block_model="superquadric"))
     assert D.bump_spacing(0.02, 0.03, 2, 2) == pytest.approx((0.03 - 0.04 / 3) / 3, rel=1e-9)   # 5.56 mm
 
 

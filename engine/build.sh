@@ -84,7 +84,7 @@ if [ "$VARIANT" = plain ]; then
 else
   # the plain key's inputs, then the variant's flags and its own files
   SQ_FILES=$(cd "$REPO" && find src_superquadric engine/superquadric.whitelist \
-    -type f \( -name "*.whitelist" -o -name "*.h" -o -name "*.cpp" \) | LC_ALL=C sort)
+    -type f \( -name "*.whitelist" -o -name "*.h" -o -name "*.cpp" -o -name "*.patch" \) | LC_ALL=C sort)
   KEY=$( { echo "$SRC_HASH"; (cd "$REPO" && sha256sum $OUR_FILES); echo "variant superquadric: $SQ_FLAGS";
            (cd "$REPO" && sha256sum $SQ_FILES); } | sha256sum | cut -c1-16)
 fi
@@ -151,6 +151,13 @@ done
 # Our combinations go on the fast templated path (Make.sh merges the user whitelist).
 cp "$REPO/engine/user.whitelist" "$TREE/src/style_contact_model_user.whitelist"
 if [ "$VARIANT" = superquadric ]; then
+  # fixes of LIGGGHTS' superquadric code, for this variant only (the plain build does not compile it)
+  for p in "$REPO"/src_superquadric/patches/*.patch; do
+    [ -e "$p" ] || continue
+    log "patch $(basename "$p") (superquadric)"
+    patch -d "$TREE" -p1 --forward --batch --silent < "$p" ||
+      die "patch $(basename "$p") does not apply to this source (is it LIGGGHTS-PUBLIC 3.8.0?)"
+  done
   cp "$REPO"/src_superquadric/*.h "$REPO"/src_superquadric/*.cpp "$TREE/src/"
   cat "$REPO/engine/superquadric.whitelist" >> "$TREE/src/style_contact_model_user.whitelist"
 fi

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from analysis import shape_report as SR  # noqa: E402
-from analysis.config import check_config  # noqa: E402
+from analysis.config import check_config, engine_binary  # noqa: E402
 
 # the drag tests of every model: (bed, mu); free blocks need friction to stay in place (at mu = 0 the
 # pressed bed blocks are squeezed out of the row)
@@ -68,7 +68,7 @@ def run_drags(name: str, cfg: dict, size: str, rough_root: Path, drags=DRAGS) ->
         out = rough_root / size / name / bed / f"mu{mu:g}"
         if (ROOT / out / "DONE").exists():
             continue
-        cmd = ["nice", "-n", "10", str(ROOT / cfg["engine"]["binary"]), "-in", "inputs/roughness/drag.in",
+        cmd = ["nice", "-n", "10", str(ROOT / engine_binary(cfg, size)), "-in", "inputs/roughness/drag.in",
                "-var", "block_model", model, "-var", "tdir", str(tdir), "-var", "bed", bed, "-var", "mu", f"{mu:g}",
                "-var", "dt", f"{dt:g}", "-var", "out_dir", str(out), "-log", "none"]
         print("[shape]", " ".join(cmd), flush=True)

@@ -2,15 +2,19 @@
 
 Unit tests: the metrics on synthetic signals with analytic answers, and the Rayleigh test of the
 drop phases. Engine tests: the drag deck on a flat floor (bed none) gives the analytic answer of a
-flat face, Ft/Fn = mu, no modulation, dissipation mu Fn per unit slip; and today's clumps on a fixed
-bed of block faces keep the values measured when this test was written (docs/shape.md), within the
-tolerances stated at the test.
+flat face, Ft/Fn = mu, no modulation, dissipation mu Fn per unit slip; the flat-faced superquadric
+blocks (bin/liggghts-superquadric) give the same on a fixed bed of superquadrics; a superquadric run on
+an engine without them, or a template of the other model, is one ERROR line; and today's clumps on a
+fixed bed of block faces keep the values measured when this test was written (docs/shape.md), within
+the tolerances stated at the test.
 """
 from __future__ import annotations
 
 import math
 import shutil
 import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -122,8 +126,7 @@ def test_drops_at_the_bump_period_stand_out():
 
 
 # ----------------------------------------------------------------------------- engine
-def run_drag(tmp_path, **v) -> tuple[pd.DataFrame, dict]:
-    exe = REPO / "bin" / "liggghts"
+def run_drag(tmp_path, exe=REPO / "bin" / "liggghts", **v) -> tuple[pd.DataFrame, dict]:
     tmp_path.mkdir(parents=True, exist_ok=True)
     out = tmp_path / "drag"
     cmd = [str(exe), "-in", str(DECK), "-var", "root", str(REPO), "-var", "out_dir", str(out), "-log", "none"]
@@ -168,6 +171,7 @@ def test_flat_floor_gives_exactly_mu(engine, tmp_path, mu):
     ("tdir", "/nonexistent", "tdir = /nonexistent has no block template"),
     ("rotate", "2", "rotate = 2 is not allowed"),
     ("tangential_model", "rate_state", "is not allowed in the drag test"),
+    ("block_model", "superquadric", "has no superquadric block template (info.in with blk_n"),
 ])
 def test_bad_values_stop_the_deck_before_anything_is_written(engine, tmp_path, var, value, msg):
     out = tmp_path / "a" / "b"
@@ -178,6 +182,101 @@ def test_bad_values_stop_the_deck_before_anything_is_written(engine, tmp_path, v
     last = [ln for ln in p.stdout.splitlines() if ln.strip()][-1]
     assert last.startswith("ERROR: ") and msg in last, p.stdout[-2000:]
     assert not (tmp_path / "a").exists()
+
+
+# ----------------------------------------------------------------------------- engine: superquadric
+SQ_EXE = REPO / "bin" / "liggghts-superquadric"
+
+
+@pytest.fixture(scope="module")
+def sq_template(tmp_path_factory) -> Path:
+    """The large superquadric template of tools/make_templates.py (blockiness 8): large_sq8/."""
+    out = tmp_path_factory.mktemp("sq_templates")
+    subprocess.run([sys.executable, str(REPO / "tools" / "make_templates.py"), "--size", "large", "--block-model",
+                    "superquadric", "--blockiness", "8", "--out", str(out)], check=True, capture_output=True)
+    return out / "large_sq8"
+
+
+@pytest.fixture
+def engine_sq(engine):
+    if not SQ_EXE.exists():
+        pytest.skip(f"{SQ_EXE} missing: bash engine/build.sh superquadric (make test builds it)")
+
+
+def superellipse_dip(hx: float, hy: float, n: float) -> float:
+    """Depth [m] of the dip a superquadric face of half-axes hx (along it), hy and blockiness n makes
+    sliding over the joint of two blocks of its own shape: its face is not flat but sags by
+    hy (1 - (1 - |x/hx|^n)^(1/n)) at x from its centre; centred over the joint it touches each bed
+    block halfway (x = hx/2 on both faces), so it sinks by twice the sag there."""
+    return 2 * hy * (1 - (1 - 0.5 ** n) ** (1 / n))
+
+
+@pytest.mark.engine
+def test_superquadric_on_the_flat_floor_gives_exactly_mu(engine_sq, tmp_path, sq_template):
+    """A superquadric block (flat faces, blockiness 8) on the flat floor (bed none): a wall contact of
+    a flat face, Ft/Fn = mu, no modulation, dissipation mu Fn per unit slip, no lift. Tolerances 1e-6
+    (measured ~1e-15: one contact point that stays on the face's flat middle)."""
+    mu = 0.4
+    df, info = run_drag(tmp_path, exe=SQ_EXE, block_model="superquadric", tdir=sq_template, bed="none", mu=mu,
+                        d_drag=0.02)
+    assert info["block_model"] == "superquadric" and int(info["blk_nsph"]) == 1
+    r = R.roughness_of_table(df, mu, 0.005, 0.02)
+    assert r.fn == pytest.approx(info["F_n"], rel=1e-6)
+    assert r.mean_excess == pytest.approx(0.0, abs=1e-6)
+    assert r.std_ratio < 1e-6 and r.amplitude < 1e-6
+    assert r.dissipation_excess == pytest.approx(0.0, abs=1e-6)
+    assert r.lift_range < 1e-9
+
+
+@pytest.mark.engine
+def test_superquadric_on_a_fixed_bed_has_no_bumps(engine_sq, tmp_path, sq_template):
+    """The superquadric block dragged one bed period over a fixed bed of superquadrics (the deck's
+    defaults, mu 0.4). The only feature is the joint: a blockiness-8 face sags by hy (1 - (1 - 2^-n)^(1/n))
+    = 9.8 um halfway to its end, so with its centre over a joint the block sinks by twice that
+    (superellipse_dip: 19.6 um), one smooth dip about 20 mm wide per bed period (no bump scale).
+    Checked against the analytic answer of a flat face on a flat face:
+    * Ft/Fn = mu to 1e-5 while the block lies on one bed block (drive 5 .. 8 mm; measured 1e-7);
+    * the mean over the bed period = mu to 1e-5 and the dissipation excess 1e-5 (the dip's descent is
+      paid back on its ascent; measured 1e-6);
+    * no modulation at the bump scale: the Ft/Fn amplitude at the clumps' bump periods (12.6 and 11.1 mm
+      today's clumps, 5.0 mm the smooth ones, amplitudes 0.08-0.11: docs/shape.md) < 2e-3 (measured
+      3e-4 .. 7e-4: the dip's own spectrum) and |Ft/Fn - mu| < 0.01 everywhere (the dip's slopes:
+      measured 0.006);
+    * the lift range = the dip to 0.5 um (the contact overlap under the load, 0.86 um, halves when the
+      load is shared by two contacts over the joint)."""
+    mu = 0.4
+    df, info = run_drag(tmp_path, exe=SQ_EXE, block_model="superquadric", tdir=sq_template, bed="fixed", mu=mu)
+    r = R.roughness_of_table(df, mu, 0.005, mean_period=float(info["bed_period"]))
+    d = df["drive_displacement"].to_numpy()
+    ratio = R.friction_ratio(df["fx_contact"], df["fy_contact"])
+    flat = (d >= 0.005) & (d <= 0.008)
+    assert np.abs(ratio[flat] - mu).max() < 1e-5
+    assert r.mean_excess == pytest.approx(0.0, abs=1e-5)
+    assert r.dissipation_excess == pytest.approx(0.0, abs=1e-5)
+    for period in (0.0126, 0.0111, 0.0050):
+        assert R.sinusoid_fit(d, ratio, period, 0.005, float(d[-1]))[0] < 2e-3
+    assert np.abs(ratio[d >= 0.005] - mu).max() < 0.01
+    assert r.lift_range == pytest.approx(superellipse_dip(0.5 * info["blk_b"], 0.5 * info["blk_a"], 8), abs=5e-7)
+
+
+@pytest.mark.engine
+def test_superquadric_on_an_engine_without_it_is_a_clear_error(engine, tmp_path, sq_template):
+    """block_model superquadric on the plain build (no atom style superquadric) stops in the checks with
+    one ERROR line naming the engine and the build to use; a superquadric template run as a clump too."""
+    for var, value, exe, msg in [
+            ("block_model", "superquadric", REPO / "bin" / "liggghts",
+             "block_model = superquadric needs an engine with atom style superquadric"),
+            ("block_model", "clump", REPO / "bin" / "liggghts", "is a superquadric template (its info.in sets blk_n)")]:
+        out = tmp_path / var / value / "a" / "b"
+        cmd = ["nice", "-n", "10", str(exe), "-in", str(DECK), "-var", "root", str(REPO), "-var", "out_dir", str(out),
+               "-var", var, value, "-var", "tdir", str(sq_template), "-log", str(tmp_path / "log")]
+        p = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+        assert p.returncode == 1
+        last = [ln for ln in p.stdout.splitlines() if ln.strip()][-1]
+        assert last.startswith("ERROR: ") and msg in last, p.stdout[-2000:]
+        if "engine" in msg:
+            assert "bin/liggghts-superquadric" in last
+        assert not (tmp_path / var / value / "a").exists()
 
 
 # today's clumps (inputs/templates/large_n2_r2) on a fixed bed of block faces, the deck's defaults

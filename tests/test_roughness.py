@@ -171,7 +171,7 @@ def test_flat_floor_gives_exactly_mu(engine, tmp_path, mu):
     ("tdir", "/nonexistent", "tdir = /nonexistent has no block template"),
     ("rotate", "2", "rotate = 2 is not allowed"),
     ("tangential_model", "rate_state", "is not allowed in the drag test"),
-    ("block_model", "superquadric", "has no superquadric block template (info.in with blk_n"),
+    ("block_model", "superquadric", "but tdir = " + str(REPO / "inputs" / "templates" / "large_n2_r2") + " holds no superquadric templates"),
 ])
 def test_bad_values_stop_the_deck_before_anything_is_written(engine, tmp_path, var, value, msg):
     out = tmp_path / "a" / "b"
@@ -265,8 +265,8 @@ def test_superquadric_on_an_engine_without_it_is_a_clear_error(engine, tmp_path,
     one ERROR line naming the engine and the build to use; a superquadric template run as a clump too."""
     for var, value, exe, msg in [
             ("block_model", "superquadric", REPO / "bin" / "liggghts",
-             "block_model = superquadric needs an engine with atom style superquadric"),
-            ("block_model", "clump", REPO / "bin" / "liggghts", "is a superquadric template (its info.in sets blk_n)")]:
+             "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric"),
+            ("block_model", "clump", REPO / "bin" / "liggghts", "holds superquadric templates (its info.in sets blk_n")]:
         out = tmp_path / var / value / "a" / "b"
         cmd = ["nice", "-n", "10", str(exe), "-in", str(DECK), "-var", "root", str(REPO), "-var", "out_dir", str(out),
                "-var", var, value, "-var", "tdir", str(sq_template), "-log", str(tmp_path / "log")]
@@ -275,7 +275,7 @@ def test_superquadric_on_an_engine_without_it_is_a_clear_error(engine, tmp_path,
         last = [ln for ln in p.stdout.splitlines() if ln.strip()][-1]
         assert last.startswith("ERROR: ") and msg in last, p.stdout[-2000:]
         if "engine" in msg:
-            assert "bin/liggghts-superquadric" in last
+            assert f"this engine ({exe.resolve()}) has no superquadric atom style" in last
         assert not (tmp_path / var / value / "a").exists()
 
 

@@ -17,27 +17,29 @@ bm=$(get block_model)
 case "$(get bed)" in fixed|free|none) ;; *) fail "bed = $(get bed) is not allowed (allowed: fixed free none)" ;; esac
 case "$(get rotate)" in 0|1) ;; *) fail "rotate = $(get rotate) is not allowed (allowed: 0 = the dragged block keeps its orientation, 1 = free to rotate)" ;; esac
 t=$(get tdir)
-# a superquadric template's info.in sets blk_n (the blockiness); a clump template's does not
-sq_tmpl() { [ -f "$t/info.in" ] && grep -Eq '^[[:space:]]*variable[[:space:]]+blk_n[[:space:]]' "$t/info.in"; }
+# the template's model: a superquadric template's info.in sets blk_n (the blockiness), a clump one's not
+if grep -qs '^variable blk_n ' "$t/info.in"; then tmodel=superquadric; else tmodel=clump; fi
+# the running engine, as inputs/lib/checks.sh finds it (engine_proc, engine_has_superquadric): the
+# first ancestor that is not a shell, and its libliggghts.so if it is one (the Python API); the
+# superquadric build has our fix planar/constraint compiled in
+engine_proc() {
+  pid=$PPID exe=
+  while [ "$pid" -gt 1 ] 2>/dev/null; do
+    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
+    case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
+      *) break ;; esac
+  done
+  so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
+}
+engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
 if [ "$bm" = clump ]; then
-  sq_tmpl && fail "tdir = $t is a superquadric template (its info.in sets blk_n), not a clump one (allowed: -var block_model superquadric for it, or a clump folder of tools/make_templates.py)"
+  [ "$tmodel" = clump ] || fail "block_model = clump, but tdir = $t holds superquadric templates (its info.in sets blk_n; clump ones: tools/make_templates.py; or -var block_model superquadric)"
   { [ -f "$t/info.in" ] && [ -f "$t/rot00.txt" ]; } || fail "tdir = $t has no block template (info.in, rot00.txt; allowed: a folder written by tools/make_templates.py)"
 fi
 if [ "$bm" = superquadric ]; then
-  sq_tmpl || fail "tdir = $t has no superquadric block template (info.in with blk_n; allowed: a folder written by tools/make_templates.py --block-model superquadric)"
-  # the engine running this deck: the first ancestor process that is not a shell (Linux /proc; where
-  # there is none the check is skipped and the engine's own error on atom_style superquadric stands)
-  exe="" p=$PPID i=0
-  while [ "$i" -lt 6 ] && [ "${p:-1}" -gt 1 ] && [ -r "/proc/$p/status" ]; do
-    e=$(readlink "/proc/$p/exe" 2>/dev/null) || break
-    case "${e##*/}" in sh|dash|bash|busybox|ash|ksh|zsh) ;; *) exe=$e; break ;; esac
-    p=$(awk '/^PPid:/ { print $2 }' "/proc/$p/status")
-    i=$((i + 1))
-  done
-  if [ -n "$exe" ]; then
-    "$exe" -log none -h 2>/dev/null | sed -n '/Atom styles:/,/Integrate styles:/p' | grep -qw superquadric ||
-      fail "block_model = superquadric needs an engine with atom style superquadric, and $exe has none (allowed: bin/liggghts-superquadric, built by bash engine/build.sh superquadric)"
-  fi
+  [ "$tmodel" = superquadric ] || fail "block_model = superquadric, but tdir = $t holds no superquadric templates (info.in with blk_n: tools/make_templates.py --block-model superquadric; or -var block_model clump)"
+  engine_proc
+  engine_has_superquadric || fail "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric, made by bash engine/build.sh superquadric); this engine (${exe:-unknown}) has no superquadric atom style"
   case "$(get normal_model)+$(get tangential_model)" in
     evp+rate_dependent|evp+history) ;;
     *) fail "normal_model/tangential_model = $(get normal_model) + $(get tangential_model) is not allowed for block_model superquadric (allowed: evp+rate_dependent evp+history: the combinations built with rolling_friction face, engine/superquadric.whitelist)" ;;

@@ -16,9 +16,34 @@ bm=$(get block_model)
 [ -f "$here/model_$bm.in" ] || fail "block_model = $bm is not a block model (allowed: $(cd "$here" && ls model_*.in 2>/dev/null | sed 's/^model_//; s/\.in$//' | tr '\n' ' ')= a file inputs/roughness/model_NAME.in)"
 case "$(get bed)" in fixed|free|none) ;; *) fail "bed = $(get bed) is not allowed (allowed: fixed free none)" ;; esac
 case "$(get rotate)" in 0|1) ;; *) fail "rotate = $(get rotate) is not allowed (allowed: 0 = the dragged block keeps its orientation, 1 = free to rotate)" ;; esac
+t=$(get tdir)
+# the template's model: a superquadric template's info.in sets blk_n (the blockiness), a clump one's not
+if grep -qs '^variable blk_n ' "$t/info.in"; then tmodel=superquadric; else tmodel=clump; fi
+# the running engine, as inputs/lib/checks.sh finds it (engine_proc, engine_has_superquadric): the
+# first ancestor that is not a shell, and its libliggghts.so if it is one (the Python API); the
+# superquadric build has our fix planar/constraint compiled in
+engine_proc() {
+  pid=$PPID exe=
+  while [ "$pid" -gt 1 ] 2>/dev/null; do
+    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
+    case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
+      *) break ;; esac
+  done
+  so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
+}
+engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
 if [ "$bm" = clump ]; then
-  t=$(get tdir)
+  [ "$tmodel" = clump ] || fail "block_model = clump, but tdir = $t holds superquadric templates (its info.in sets blk_n; clump ones: tools/make_templates.py; or -var block_model superquadric)"
   { [ -f "$t/info.in" ] && [ -f "$t/rot00.txt" ]; } || fail "tdir = $t has no block template (info.in, rot00.txt; allowed: a folder written by tools/make_templates.py)"
+fi
+if [ "$bm" = superquadric ]; then
+  [ "$tmodel" = superquadric ] || fail "block_model = superquadric, but tdir = $t holds no superquadric templates (info.in with blk_n: tools/make_templates.py --block-model superquadric; or -var block_model clump)"
+  engine_proc
+  engine_has_superquadric || fail "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric, made by bash engine/build.sh superquadric); this engine (${exe:-unknown}) has no superquadric atom style"
+  case "$(get normal_model)+$(get tangential_model)" in
+    evp+rate_dependent|evp+history) ;;
+    *) fail "normal_model/tangential_model = $(get normal_model) + $(get tangential_model) is not allowed for block_model superquadric (allowed: evp+rate_dependent evp+history: the combinations built with rolling_friction face, engine/superquadric.whitelist)" ;;
+  esac
 fi
 for k in sigma_n v_drag d_drag t_load dt kn_pa kt_pa plastic_pa rho k_drive_pa gap_bed ts_dt; do need "$k" ">" 0 "a number > 0"; done
 for k in mu zeta; do need "$k" ">=" 0 "a number >= 0"; done

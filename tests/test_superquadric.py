@@ -404,3 +404,27 @@ def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling
         assert ke_end < 1e-20                # measured 3e-27 J
     else:
         assert ke_end > 1e-9                 # measured 6.4e-7 J: still jiggling
+
+
+@pytest.mark.parametrize("ang_deg", [0.0, 3.44e-4, 5.7e-3])
+def test_end_faces_meet_at_any_small_angle(liggghts_sq, tmp_path, ang_deg):
+    """Two flat end faces, one turned by theta about z, driven together at v from a gap: after contact
+    the held block feels Fn = kn t delta (linear evp, no dashpot, plastic limit far), delta the depth
+    of the single contact point: between the overlap at the face centres, v t - gap, and that plus the
+    tilted face's reach h theta at its corner (h = 20 mm, the half-height). At 3.44e-4 deg (6e-6 rad)
+    LIGGGHTS 3.8.0 found no contact at any depth; with src_superquadric/patches/0001 it does.
+    Relative slack 1e-6: a linear spring on a flat-face overlap (measured 6e-10 at theta = 0)."""
+    dt, v, gap, kn, t, h = 8e-6, 0.01, 5e-4, 4.0e8, 0.0266, 0.02
+    theta = math.radians(ang_deg)
+    log = run_deck(DECKS / "sq_end_faces.in", tmp_path, {"ang": ang_deg, "v": v, "gap": gap, "dt": dt},
+                   binary=liggghts_sq)
+    th = thermo_blocks(log)[-1]
+    for k in range(len(th["Step"])):
+        time = th["t"][k]
+        overlap = v * time - gap
+        fx = -th["hold[1]"][k]
+        if overlap + h * theta <= 0:
+            assert fx == 0.0
+        else:
+            assert kn * t * overlap * (1 - 1e-6) <= fx <= kn * t * (overlap + h * theta) * (1 + 1e-6), (time, fx)
+    assert th["t"][-1] * v - gap > 5e-4      # the run ends 0.9 mm deep

@@ -36,18 +36,7 @@ lib=$root/inputs/lib
 # engine/build.sh installs <prefix>/bin/ENGINE_KEY next to bin/liggghts (and lib/libliggghts.so);
 # the running binary is found from /proc, so a hand user gets the key without typing it and a
 # packing made by another binary (Debian's, an older build) is told apart.
-engine_proc() {  # sets exe (the running engine binary) and so (its libliggghts.so, if any)
-  pid=$PPID exe=
-  while [ "$pid" -gt 1 ] 2>/dev/null; do
-    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
-    case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
-      *) break ;; esac
-  done
-  so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
-}
-engine_proc
-# the superquadric build (engine/build.sh superquadric) has our fix planar/constraint compiled in
-engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
+engine_proc      # exe, so (checks_common.sh)
 engine_key() {
   for f in ${so:+"$(dirname "$so")/../bin/ENGINE_KEY"} "$(dirname "${exe:-/}")/ENGINE_KEY"; do
     [ -r "$f" ] && { head -n 1 "$f"; return; }

@@ -4,6 +4,8 @@
 #   open_verdict                 make OUT's folder ($out), adding the folders it creates to $created
 #   verdict TEXT                 write OUT atomically;  fail MESSAGE: the failing include, exit 0
 #   isnum isint cmp need         value tests
+#   engine_proc                  exe (the running engine) and so (its libliggghts.so), from /proc
+#   engine_has_superquadric      true if that engine is the superquadric build
 # The failing include removes OUT and the folders in $created, echoes nothing more, prints one line
 # "ERROR: <message>" and quits, so the deck ends with exit code 1 before it reads or writes anything.
 read_values() {
@@ -46,3 +48,17 @@ need() {  # need NAME OP BOUND TEXT : NAME must be a number with NAME OP BOUND
   isnum "$x" || fail "$1 = '$x' is not a number (allowed: $4)"
   cmp "$x" "$2" "$3" || fail "$1 = $x is out of range (allowed: $4)"
 }
+
+# the running engine: the first ancestor that is not a shell, and its libliggghts.so if it loaded one
+# (a run from the Python API)
+engine_proc() {
+  pid=$PPID exe=
+  while [ "$pid" -gt 1 ] 2>/dev/null; do
+    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
+    case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
+      *) break ;; esac
+  done
+  so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
+}
+# the superquadric build (engine/build.sh superquadric) has our fix planar/constraint compiled in
+engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }

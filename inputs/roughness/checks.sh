@@ -19,19 +19,6 @@ case "$(get rotate)" in 0|1) ;; *) fail "rotate = $(get rotate) is not allowed (
 t=$(get tdir)
 # the template's model: a superquadric template's info.in sets blk_n (the blockiness), a clump one's not
 if grep -qs '^variable blk_n ' "$t/info.in"; then tmodel=superquadric; else tmodel=clump; fi
-# the running engine, as inputs/lib/checks.sh finds it (engine_proc, engine_has_superquadric): the
-# first ancestor that is not a shell, and its libliggghts.so if it is one (the Python API); the
-# superquadric build has our fix planar/constraint compiled in
-engine_proc() {
-  pid=$PPID exe=
-  while [ "$pid" -gt 1 ] 2>/dev/null; do
-    exe=$(readlink "/proc/$pid/exe" 2>/dev/null) || break
-    case "${exe##*/}" in sh|dash|bash|busybox) pid=$(awk '/^PPid:/{print $2}' "/proc/$pid/status");;
-      *) break ;; esac
-  done
-  so=$(grep -o '/[^ ]*/libliggghts\.so[^ ]*' "/proc/$pid/maps" 2>/dev/null | head -n 1)
-}
-engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
 if [ "$bm" = clump ]; then
   [ "$tmodel" = clump ] || fail "block_model = clump, but tdir = $t holds superquadric templates (its info.in sets blk_n; clump ones: tools/make_templates.py; or -var block_model superquadric)"
   { [ -f "$t/info.in" ] && [ -f "$t/rot00.txt" ]; } || fail "tdir = $t has no block template (info.in, rot00.txt; allowed: a folder written by tools/make_templates.py)"

@@ -28,7 +28,8 @@ from analysis.config import check_config, engine_binary  # noqa: E402
 
 # the drag tests of every model: (bed, mu); free blocks need friction to stay in place (at mu = 0 the
 # pressed bed blocks are squeezed out of the row)
-DRAGS = [("fixed", 0.0), ("fixed", 0.1), ("fixed", 0.4), ("fixed", 0.7), ("free", 0.1), ("free", 0.4), ("free", 0.7)]
+DRAGS = [("fixed", 0.0), ("fixed", 0.1), ("fixed", 0.4), ("fixed", 0.7), ("free", 0.1), ("free", 0.4), ("free", 0.7),
+         ("none", 0.4)]   # none: the flat floor, the control of the measurement
 
 
 def load(path: Path) -> dict:

@@ -402,6 +402,16 @@ def cross_value_errors(config: dict) -> list[str]:
         if not isinstance(b, dict) or not all(_num(b.get(k)) for k in ("width", "height", "resolution", "ratio", "dt")):
             continue   # the schema reports missing/ill-typed keys
         w, h, dt = b["width"], b["height"], b["dt"]
+        # (1b) keys of one block model only: a value that would be silently ignored is an error
+        if b.get("block_model") == "superquadric":
+            for key, default in (("layout", "grid"), ("corner_radius", 0.0)):
+                if b.get(key) not in (None, default):
+                    out.append(f"config key block_sizes.{name}.{key} = {b[key]!r} is not allowed with block_model "
+                               f"superquadric; allowed: leave it out ({key} shapes a clump's spheres; a superquadric "
+                               f"block is shaped by blockiness)")
+        elif b.get("blockiness") is not None:
+            out.append(f"config key block_sizes.{name}.blockiness = {b['blockiness']!r} is not allowed with block_model "
+                       f"{b.get('block_model') or 'clump'}; allowed: blockiness only with block_model superquadric")
         # (2) width is the short side
         if not w <= h:
             out.append(f"config key block_sizes.{name}.width = {w!r} is not allowed; allowed: width (short side) "

@@ -92,6 +92,15 @@ BAD = [
     ("analysis/finding1/well_below", ["mu0.4", "mu9"], ["analysis.finding1.well_below.1 = 'mu9'", "friction_cases"]),
     ("analysis/finding3/similar", "mu9", ["analysis.finding3.similar = 'mu9'", "friction_cases"]),
     ("analysis/specimen_case", "mu9", ["analysis.specimen_case = 'mu9'", "friction_cases"]),
+    # ---- block models (docs/superquadric.md) ----
+    ("block_sizes/large/block_model", "cube", ["block_sizes.large.block_model", "cube", "clump", "superquadric"]),
+    ("block_sizes/large/blockiness", 8, ["block_sizes.large.blockiness = 8", "only with block_model superquadric"]),
+    ("block_sizes/large", {"width": 0.04, "height": 0.06, "resolution": 2, "ratio": 2, "dt": 8e-6,
+                           "block_model": "superquadric", "blockiness": 12},
+     ["block_sizes.large.blockiness", "12", "<= 10"]),
+    ("block_sizes/large", {"width": 0.04, "height": 0.06, "resolution": 2, "ratio": 2, "dt": 8e-6,
+                           "block_model": "superquadric", "layout": "perimeter"},
+     ["block_sizes.large.layout = 'perimeter' is not allowed with block_model superquadric"]),
 ]
 
 

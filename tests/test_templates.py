@@ -75,3 +75,22 @@ def test_templates_rule_passes_config(tmp_path):
                         "--forceall", "--configfile", str(over)], cwd=ROOT, capture_output=True, text=True, timeout=180)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "--size tiny" in p.stdout and "--width 0.01 --height 0.015 --density 900.0 --orientations 6" in p.stdout, p.stdout
+
+
+def test_superquadric_volume_and_area_limits():
+    """analysis.templates' superquadric formulas against their closed forms: blockiness 2 is the
+    ellipsoid (4/3 pi abc) and the ellipse (pi a b / 4 of the full sides); n -> infinity the box and
+    the rectangle; and the block's mass is rho x area x t for any n (the density makes it so)."""
+    import math
+    from analysis.templates import superellipse_area, superquadric_props, superquadric_volume
+    assert superquadric_volume(0.03, 0.02, 0.01, 2.0) == pytest.approx(4 / 3 * math.pi * 0.03 * 0.02 * 0.01, rel=1e-12)
+    assert superellipse_area(0.04, 0.06, 2.0) == pytest.approx(math.pi * 0.02 * 0.03, rel=1e-12)
+    assert superquadric_volume(0.03, 0.02, 0.01, 1e4) == pytest.approx(8 * 0.03 * 0.02 * 0.01, rel=1e-3)
+    assert superellipse_area(0.04, 0.06, 1e4) == pytest.approx(0.04 * 0.06, rel=1e-3)
+    for n in (4.0, 8.0, 10.0):
+        sp = superquadric_props(0.04, 0.06, 0.0, 917.0, n)
+        assert sp["t"] == pytest.approx(0.08 / 3, rel=1e-12)          # the grid clump's d: 2/3 of the short side
+        assert sp["density"] * sp["volume"] == pytest.approx(917.0 * sp["area"] * sp["t"], rel=1e-12)
+        assert sp["area"] < 0.04 * 0.06 and math.hypot(0.02, 0.03) > sp["top"] > 0.03
+    with pytest.raises(ValueError, match="blockiness = 12"):
+        superquadric_props(0.04, 0.06, blockiness=12.0)

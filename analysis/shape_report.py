@@ -42,11 +42,13 @@ def block_model_of(config: dict, size: str) -> str:
 
 
 def template_shape(config: dict, size: str) -> dict:
-    """Analytic shape of a clump model's template (analysis/templates.py); {} for other models."""
-    if block_model_of(config, size) != "clump":
-        return {}
+    """Analytic shape of a model's template (analysis/templates.py): a clump's shape metrics; for a
+    superquadric block its blockiness and area error (flat faces: no bumps, no nesting angle)."""
     g = block_geometry(config, size)
     b = config["block_sizes"][size]
+    if block_model_of(config, size) != "clump":
+        return {"layout": f"superquadric, blockiness {g['blockiness']:g}", "nsph": 1,
+                "area_error": g["area"] / (float(b["width"]) * float(b["height"])) - 1.0, "flat": True}
     sm = shape_metrics(float(b["width"]), float(b["height"]), g["d"], g["n"], g["m"], g["s_a"], g["s_b"])
     sm["nsph"] = g["nsph"]
     sm["layout"] = g["layout"]
@@ -234,7 +236,10 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     rows = []
     for m in names:
         sh = models[m]["shape"]
-        if sh:
+        if sh.get("flat"):
+            rows.append([m, models[m]["model"], sh["layout"], "1 body", "n/a", f"{100 * sh['area_error']:+.2f} %",
+                         "0 (flat faces)", "0"])
+        elif sh:
             rows.append([m, models[m]["model"], sh["layout"], sh["nsph"], _fmt(sh["corner_radius"] * 1e3),
                          f"{100 * sh['area_error']:+.2f} %", f"{_fmt(sh['bump_long'] * 1e3)} / {_fmt(sh['bump_short'] * 1e3)}",
                          f"{sh['nesting_deg_long']:.1f} / {sh['nesting_deg_short']:.1f}"])

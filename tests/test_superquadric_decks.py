@@ -2,7 +2,7 @@
 "Block models", docs/superquadric.md): inputs/pack.in + inputs/shear.in on the CI box (L 0.2 m,
 H 0.13 m, small blocks, ~38 blocks) with bin/liggghts-superquadric, against the answers the clump decks
 are tested against (tests/test_decks.py): all blocks inserted and kept, exact planarity, the block mass
-of the template, the lid load on the pile, the energy books; and the deck's errors for a model that
+of the template, the lid load on the pile, the energy books (to the clumps' 1 %); and the deck's errors for a model that
 does not match the templates or the engine. Pack ~12 s, shear (4 mm) ~7 s on one core.
 """
 from __future__ import annotations
@@ -125,16 +125,16 @@ def test_superquadric_lid_load_and_planarity_in_shear(sq):
 
 
 def test_superquadric_energy_budget_closes(sq):
-    """The books of tests/test_decks.py::test_energy_budget_closes. Tolerance 2 %: a flat face landing on
-    a corner is an impact the time step resolves only in part (docs/superquadric.md: the kicked block
-    closes to -2.5 % at dt 5e-6 s, -0.5 % at 1e-6 s); measured here -0.8 %."""
+    """The books of tests/test_decks.py::test_energy_budget_closes, to the clumps' 1 %. Measured +0.06 %
+    (before src_superquadric/patches/0001, missed contacts that were found late and deep put energy in:
+    -0.8 % here, -14 % on the full-size box; docs/superquadric.md)."""
     ts, F_lid = sq["ts"], float(sq["info"]["F_lid"])
     w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
     stored = ts["ke"] + ts["elastic"]
     diss = ts["friction"] + ts["viscous"] + ts["plastic"]
     closure = w - (stored - stored[0]) - (diss - diss[0])
     assert w[-1] > 0
-    assert abs(closure[-1]) <= 0.02 * w[-1], (closure[-1], w[-1])
+    assert abs(closure[-1]) <= 0.01 * w[-1], (closure[-1], w[-1])
 
 
 def test_block_model_must_match_templates_and_engine(sq, tmp_path):

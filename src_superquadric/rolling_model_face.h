@@ -46,7 +46,9 @@
    contact normal is within 10 deg of a face normal of each body (the flat part
    of a blockiness-8 face) and the contact point lies in the overlap.
    Energies go to Iceshear::ContactTally: M_s^2/(2 kr) to elastic_n (the strip's
-   normal springs), the moment's work less that change to viscous.
+   normal springs), the moment's work less that change to viscous, and the stored
+   energy a face contact still holds when it stops being one (corner, faces apart)
+   to viscous too.
    See docs/commands/rolling_model_face.md.
 ------------------------------------------------------------------------- */
 
@@ -101,8 +103,20 @@ namespace ContactModels
       const double Fn = fabs(sidata.Fn);
       if (!sidata.is_non_spherical || Fn <= 0.0 || !face_geometry(sidata, w, phi, s))
       {
-        // no face contact (corner, faces apart along the tangent): the body pivots freely
-        if (update_history) { hist[0] = 0.0; hist[1] = 0.0; }
+        // no face contact (corner, faces apart along the tangent): the body pivots freely. The strip's
+        // stored energy leaves with the face contact, which the model removes from the bodies without
+        // a moment doing work: count it as a loss (else it vanishes from the books)
+        if (update_history)
+        {
+          if (hist[0] > 0.0)
+          {
+            double wa0;
+            Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa0);
+            tally.viscous[kind] += wa0 * hist[0];
+          }
+          hist[0] = 0.0;
+          hist[1] = 0.0;
+        }
         return;
       }
       // the strip's moment about its centre, limited so that its pressure centroid stays in the

@@ -215,3 +215,14 @@ def run_cpp_unit(source: str, workdir: Path) -> str:
     assert out.returncode == 0, out.stdout
     assert " 0 failed" in out.stdout
     return out.stdout
+
+
+def shear_energy_books(ts, F_lid: float):
+    """The energy books of a shear time series (inputs/shear.in's columns): work put in W (wall work +
+    lid work -F_lid d lid_y, the lid loaded by a constant F_lid that includes its own weight, - d PE of
+    the blocks) and the closure W - d(KE + springs) - d(friction + viscous + plastic), both from the
+    first row on (arrays)."""
+    w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
+    stored = ts["ke"] + ts["elastic"]
+    diss = ts["friction"] + ts["viscous"] + ts["plastic"]
+    return w, w - (stored - stored[0]) - (diss - diss[0])

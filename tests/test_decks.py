@@ -17,7 +17,8 @@ import sys
 import numpy as np
 import pytest
 
-from liggghts_run import check_resumed_log, check_timeseries_rows, kill_between_checkpoints, read_resume_state
+from liggghts_run import (check_resumed_log, check_timeseries_rows, kill_between_checkpoints, read_resume_state,
+                          shear_energy_books)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LMP = os.environ.get("ICESHEAR_LIGGGHTS", os.path.join(ROOT, "bin", "liggghts"))
@@ -298,10 +299,7 @@ def test_energy_budget_closes(work):
     engine running totals. Closure |W - dS - D| <= 1 % of W over the run (target of the issue)."""
     ts = read_csv(os.path.join(work["s1"], "timeseries.csv"))
     F_lid = float(pack_info(work["p1"])["F_lid"])
-    w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
-    stored = ts["ke"] + ts["elastic"]
-    diss = ts["friction"] + ts["viscous"] + ts["plastic"]
-    closure = w - (stored - stored[0]) - (diss - diss[0])
+    w, closure = shear_energy_books(ts, F_lid)
     assert w[-1] > 0 and ts["wall_work"][-1] > 0
     for col in ("friction", "viscous", "plastic", "paper", "elastic", "ke"):
         assert np.all(ts[col] >= 0), col

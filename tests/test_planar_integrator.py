@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from liggghts_run import (DECKS, check_resumed_log, check_timeseries_rows, engine_binary,
-                          kill_between_checkpoints, loop_steps, read_resume_state)
+                          kill_between_checkpoints, loop_steps, read_resume_state, shear_energy_books)
 
 ROOT = Path(__file__).resolve().parents[1]
 CI = ["-var", "L", "0.2", "-var", "H", "0.13", "-var", "size", "small"]
@@ -194,10 +194,7 @@ def test_energy_books_close(box):
     ts = np.genfromtxt(box["shear_pl"] / "timeseries.csv", delimiter=",", names=True)
     info = dict(zip(*[r.split(",") for r in (box["pack_ms"] / "pack_info.csv").read_text().splitlines()[:2]]))
     F_lid = float(info["F_lid"])
-    w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
-    stored = ts["ke"] + ts["elastic"]
-    diss = ts["friction"] + ts["viscous"] + ts["plastic"]
-    closure = w - (stored - stored[0]) - (diss - diss[0])
+    w, closure = shear_energy_books(ts, F_lid)
     assert w[-1] > 0
     assert abs(closure[-1]) <= 0.01 * w[-1], (closure[-1], w[-1])
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from liggghts_run import REPO
+from liggghts_run import REPO, shear_energy_books
 
 pytestmark = pytest.mark.engine
 
@@ -129,10 +129,7 @@ def test_superquadric_energy_budget_closes(sq):
     (before src_superquadric/patches/0001, missed contacts that were found late and deep put energy in:
     -0.8 % here, -14 % on the full-size box; docs/superquadric.md)."""
     ts, F_lid = sq["ts"], float(sq["info"]["F_lid"])
-    w = ts["wall_work"] - F_lid * (ts["lid_y"] - ts["lid_y"][0]) - (ts["pe"] - ts["pe"][0])
-    stored = ts["ke"] + ts["elastic"]
-    diss = ts["friction"] + ts["viscous"] + ts["plastic"]
-    closure = w - (stored - stored[0]) - (diss - diss[0])
+    w, closure = shear_energy_books(ts, F_lid)
     assert w[-1] > 0
     assert abs(closure[-1]) <= 0.01 * w[-1], (closure[-1], w[-1])
 

@@ -79,7 +79,7 @@ if [ "$mode" = values ]; then
   bm=$(get block_model)
   case "$bm" in clump|superquadric) ;; *)
     fail "block_model = $bm is not allowed (allowed: clump = multisphere clumps, superquadric = flat-faced superquadric blocks; inputs/lib/block_<model>.in)";; esac
-  if grep -qs '^variable blk_n ' "$tdir/info.in"; then tmodel=superquadric; else tmodel=clump; fi
+  tmodel=$(template_model "$tdir")
   [ "$tmodel" = "$bm" ] || fail "block_model = $bm, but tdir = $tdir holds $tmodel templates (superquadric ones: tools/make_templates.py --block-model superquadric; or -var block_model $tmodel)"
   if [ "$bm" = superquadric ]; then
     engine_has_superquadric || fail "block_model = superquadric needs the superquadric engine build (bin/liggghts-superquadric, made by bash engine/build.sh superquadric); this engine (${exe:-unknown}) has no superquadric atom style"
@@ -158,7 +158,7 @@ rec=$pd/pack_vars.in
 eval "$(awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph)$/ {print "v_" $2 "=" $4}' "$(get tdir)/info.in")"
 v_engine_key=$(get engine_key)
 SQV=
-grep -qs '^variable blk_n ' "$(get tdir)/info.in" && SQV=sq_rolling   # superquadric blocks
+[ "$(template_model "$(get tdir)")" = superquadric ] && SQV=sq_rolling
 for n in size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model \
          blk_a blk_b blk_d blk_t blk_nsph engine_key $SQV; do
   a=$(recval "$rec" "pack_$n") b=$(get "$n")

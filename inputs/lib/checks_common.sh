@@ -6,6 +6,7 @@
 #   isnum isint cmp need         value tests
 #   engine_proc                  exe (the running engine) and so (its libliggghts.so), from /proc
 #   engine_has_superquadric      true if that engine is the superquadric build
+#   template_model DIR           the block model of the templates in DIR: superquadric | clump
 # The failing include removes OUT and the folders in $created, echoes nothing more, prints one line
 # "ERROR: <message>" and quits, so the deck ends with exit code 1 before it reads or writes anything.
 read_values() {
@@ -62,3 +63,5 @@ engine_proc() {
 }
 # the superquadric build (engine/build.sh superquadric) has our fix planar/constraint compiled in
 engine_has_superquadric() { grep -aqs 'planar/constraint' ${so:+"$so"} "${exe:-/nonexistent}"; }
+# a superquadric template's info.in sets blk_n (the blockiness), a clump one's not
+template_model() { if grep -qs '^variable blk_n ' "$1/info.in"; then echo superquadric; else echo clump; fi; }

@@ -17,8 +17,7 @@ bm=$(get block_model)
 case "$(get bed)" in fixed|free|none) ;; *) fail "bed = $(get bed) is not allowed (allowed: fixed free none)" ;; esac
 case "$(get rotate)" in 0|1) ;; *) fail "rotate = $(get rotate) is not allowed (allowed: 0 = the dragged block keeps its orientation, 1 = free to rotate)" ;; esac
 t=$(get tdir)
-# the template's model: a superquadric template's info.in sets blk_n (the blockiness), a clump one's not
-if grep -qs '^variable blk_n ' "$t/info.in"; then tmodel=superquadric; else tmodel=clump; fi
+tmodel=$(template_model "$t")
 if [ "$bm" = clump ]; then
   [ "$tmodel" = clump ] || fail "block_model = clump, but tdir = $t holds superquadric templates (its info.in sets blk_n; clump ones: tools/make_templates.py; or -var block_model superquadric)"
   { [ -f "$t/info.in" ] && [ -f "$t/rot00.txt" ]; } || fail "tdir = $t has no block template (info.in, rot00.txt; allowed: a folder written by tools/make_templates.py)"

@@ -277,7 +277,7 @@ void FixMultispherePlanar::initial_integrate(int vflag)
   else evflag = 0;
 
   if (evflag) set_xv();   // stock path: it also tallies the rigid-body virial
-  else set_xv_planar();
+  else set_planar<true>();
 
   rev_comm_flag_ = MS_COMM_REV_X_V_OMEGA;
   reverse_comm();
@@ -322,7 +322,7 @@ void FixMultispherePlanar::final_integrate()
   }
 
   if (evflag) set_v();
-  else set_v_planar();
+  else set_planar<false>();
 
   rev_comm_flag_ = MS_COMM_REV_V_OMEGA;
   reverse_comm();
@@ -389,11 +389,13 @@ void FixMultispherePlanar::calc_force(bool setupflag)
 }
 
 /* ----------------------------------------------------------------------
-   FixMultisphere::set_xv for planar bodies without virial:
-   r = ex d0 + ey d1 (+ ez d2), x = r + xcm, v = vcm + w x r with w = (0,0,wz)
+   FixMultisphere::set_xv (POSITIONS true) and set_v (false) for planar bodies without virial:
+   r = ex d0 + ey d1 (+ ez d2), v = vcm + w x r with w = (0,0,wz); with POSITIONS also x = r + xcm
+   and the body quaternion. One loop for both, in stock's order of operations (bitwise stock).
 ------------------------------------------------------------------------- */
 
-void FixMultispherePlanar::set_xv_planar()
+template <bool POSITIONS>
+void FixMultispherePlanar::set_planar()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -402,57 +404,13 @@ void FixMultispherePlanar::set_xv_planar()
   const int nlocal = atom->nlocal;
 
   Multisphere &ms = data();
-  double **xcm = vec3(ms,"xcm",error);
-  double **vcm = vec3(ms,"vcm",error);
-  double **ex = vec3(ms,"ex_space",error);
-  double **ey = vec3(ms,"ey_space",error);
-  double **ez = vec3(ms,"ez_space",error);
-  double **omega = vec3(ms,"omega",error);
-  double **quat = vec4(ms,"quat",error);
-
-  for (int i = 0; i < nlocal; i++)
-  {
-    if (body_[i] < 0) continue;
-    const int ib = map(body_[i]);
-    if (ib < 0) continue;
-
-    const double *d = displace_[i];
-    const double r0 = ex[ib][0]*d[0] + ey[ib][0]*d[1];
-    const double r1 = ex[ib][1]*d[0] + ey[ib][1]*d[1];
-    const double r2 = ez[ib][2]*d[2];
-    const double wz = omega[ib][2];
-
-    v[i][0] = -(wz*r1) + vcm[ib][0];
-    v[i][1] = wz*r0 + vcm[ib][1];
-    v[i][2] = vcm[ib][2];
-
-    x[i][0] = r0 + xcm[ib][0];
-    x[i][1] = r1 + xcm[ib][1];
-    x[i][2] = r2 + xcm[ib][2];
-
-    omega_one[i][0] = 0.;
-    omega_one[i][1] = 0.;
-    omega_one[i][2] = wz;
-
-    if (quat_one) vectorCopy4D(quat[ib],quat_one[i]);
-  }
-}
-
-/* ----------------------------------------------------------------------
-   FixMultisphere::set_v for planar bodies without virial
-------------------------------------------------------------------------- */
-
-void FixMultispherePlanar::set_v_planar()
-{
-  double **v = atom->v;
-  double **omega_one = atom->omega;
-  const int nlocal = atom->nlocal;
-
-  Multisphere &ms = data();
   double **vcm = vec3(ms,"vcm",error);
   double **ex = vec3(ms,"ex_space",error);
   double **ey = vec3(ms,"ey_space",error);
   double **omega = vec3(ms,"omega",error);
+  double **xcm = POSITIONS ? vec3(ms,"xcm",error) : NULL;
+  double **ez = POSITIONS ? vec3(ms,"ez_space",error) : NULL;
+  double **quat = POSITIONS ? vec4(ms,"quat",error) : NULL;
 
   for (int i = 0; i < nlocal; i++)
   {
@@ -469,8 +427,18 @@ void FixMultispherePlanar::set_v_planar()
     v[i][1] = wz*r0 + vcm[ib][1];
     v[i][2] = vcm[ib][2];
 
+    if (POSITIONS)
+    {
+      x[i][0] = r0 + xcm[ib][0];
+      x[i][1] = r1 + xcm[ib][1];
+      const double r2 = ez[ib][2]*d[2];
+      x[i][2] = r2 + xcm[ib][2];
+    }
+
     omega_one[i][0] = 0.;
     omega_one[i][1] = 0.;
     omega_one[i][2] = wz;
+
+    if (POSITIONS && quat_one) vectorCopy4D(quat[ib],quat_one[i]);
   }
 }

@@ -67,8 +67,7 @@ class FixMultispherePlanar : public FixMultisphere
 
  private:
   void check_planar();
-  void set_xv_planar();
-  void set_v_planar();
+  template <bool POSITIONS> void set_planar();   // set_xv (true) / set_v (false)
 
   int nbody_checked_;    // bodies checked for planarity (re-checked when this changes)
   int tag_max_checked_;

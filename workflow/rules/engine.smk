@@ -1,9 +1,19 @@
 # Our LIGGGHTS build (content-addressed cache; a no-op relink when nothing changed).
+# The inputs are every file engine/build.sh hashes into its key (tests/test_engine_rule_inputs.py),
+# folders recursively (src_superquadric/patches/), so an edit never leaves a stale binary.
+
+
+def engine_tree(folder):
+    """Every file below folder, recursively (the build hashes subfolders too)."""
+    return sorted(str(p) for p in Path(folder).rglob("*") if p.is_file())
+
+
 rule engine:
     input:
         "engine/build.sh",
-        sorted(str(p) for p in Path("engine/patches").glob("*") if p.is_file()),
-        sorted(str(p) for p in Path("src_contact_model").glob("*") if p.is_file()),
+        "engine/user.whitelist",
+        engine_tree("engine/patches"),
+        engine_tree("src_contact_model"),
     output:
         ENGINE,
     log:
@@ -21,10 +31,11 @@ rule engine:
 rule engine_superquadric:
     input:
         "engine/build.sh",
+        "engine/user.whitelist",
         "engine/superquadric.whitelist",
-        sorted(str(p) for p in Path("engine/patches").glob("*") if p.is_file()),
-        sorted(str(p) for p in Path("src_contact_model").glob("*") if p.is_file()),
-        sorted(str(p) for p in Path("src_superquadric").glob("*") if p.is_file()),
+        engine_tree("engine/patches"),
+        engine_tree("src_contact_model"),
+        engine_tree("src_superquadric"),
     output:
         ENGINE_SQ,
     log:

@@ -72,7 +72,17 @@ def test_new_size_and_case_by_config_alone(tmp_path):
     assert g["size"] == "tiny"
     assert set(g["ratios"]) == {"ratedep/mu0.1", "ratedep/mu0.25"}
     assert all(np.isfinite(v) for v in g["ratios"].values())
-    assert g["finding1"] in (True, False) and "ratedep/mu0.25" in m["criteria"]["finding1"]
+    # every case sheared a loaded specimen: a positive mean shear force (an empty or collapsed box gives 0)
+    assert all(v > 0 for v in g["mean_shear_force"].values()), g["mean_shear_force"]
+    # finding 1's verdict is the configured criterion applied to these ratios, with mu0.25 (config
+    # alone) as the "well below" case: True iff ratedep/mu0.1 is within 1 +- tolerance and
+    # ratedep/mu0.25 <= well_below_ratio (config.yaml's thresholds, merged under EXTRA)
+    f1 = cfg["analysis"]["finding1"]
+    comp, tol, wb = f1["comparable_to"], float(f1["comparable_tolerance"]), float(f1["well_below_ratio"])
+    assert (comp, f1["well_below"]) == ("mu0.1", ["mu0.25"])
+    expect = abs(g["ratios"][f"ratedep/{comp}"] - 1) <= tol and g["ratios"]["ratedep/mu0.25"] <= wb
+    assert g["finding1"] is expect, (g["finding1"], g["ratios"], tol, wb)
+    assert "ratedep/mu0.25" in m["criteria"]["finding1"] and f"<= {wb:g}" in m["criteria"]["finding1"]
 
     # figures
     fig = lambda name: json.loads((res / "figures" / f"{name}.json").read_text())  # noqa: E731

@@ -150,7 +150,20 @@ def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
         "energy": int(bool(e["energy"])),
         "integrator": e.get("integrator", schema_default("engine", "integrator")),
     } | ({"zwall": _g(float(config["box"]["wall_half_depth"]))} if config["box"].get("wall_half_depth") else {}) \
+      | _dt_safety(config) \
       | ({"block_model": "superquadric"} if block_model(config, size) == "superquadric" else {})
+
+
+def _dt_safety(config: dict) -> dict:
+    """The decks check dt <= dt_safety x dt_c as analysis.config does; numerics.dt_safety is given to them
+    only when it is not the deck's default (inputs/lib/vars.in), so default runs keep their variables."""
+    from .config import schema_default
+
+    f = float(config["numerics"].get("dt_safety", schema_default("numerics", "dt_safety")))
+    return {} if f == DECK_DT_SAFETY else {"dt_safety": _g(f)}
+
+
+DECK_DT_SAFETY = 0.5    # inputs/lib/vars.in dt_safety
 
 
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:

@@ -15,6 +15,9 @@ from pathlib import Path
 
 import pytest
 
+import yaml
+
+from analysis.config import stable_dt
 from liggghts_run import REPO
 
 pytestmark = pytest.mark.engine
@@ -118,6 +121,11 @@ VALUE_CASES = [
     ("shear.in", {"mu": "custom", "mu_slow": "-0.1"}, ["mu_slow = -0.1 is out of range"]),
     ("shear.in", {"energy": "2"}, ["energy = 2 is not allowed"]),
     ("shear.in", {"tdamp": "no"}, ["tdamp = no is not allowed (allowed: on = tangential dashpot"]),
+    # issue 21: the time step against the pipeline's stability estimate (7x it lost every block)
+    ("pack.in", {"dt": "1e-4"}, ["dt = 1e-4 is out of range (allowed: dt <= 6.898e-06 s = dt_safety (0.5) x dt_c",
+                                 "give -var dt 6.898e-06 or less"]),
+    ("shear.in", {"dt": "1e-4"}, ["dt = 1e-4 is out of range (allowed: dt <= 6.898e-06 s", "the packing's"]),
+    ("pack.in", {"dt_safety": "2"}, ["dt_safety = 2 is out of range (allowed: 0 < dt_safety <= 1"]),
 ]
 
 
@@ -236,3 +244,39 @@ def test_bad_pack_value_leaves_an_earlier_packing_untouched(work, tmp_path):
     rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, "pack_dir": pack, "mu_pack": "-1"})
     assert_refused(rc, out, log, "mu_pack = -1 is out of range (allowed: a number >= 0)")
     assert snapshot(pack) == before
+
+
+# ------------------------------------------------------------- issue 21: time step, lost atoms
+def refused_bound(out: str) -> float:
+    """The bound [s] of a refused dt (the number after 'allowed: dt <=')."""
+    err = [l for l in out.splitlines() if l.startswith("ERROR: dt = ")]
+    assert len(err) == 1, out[-2000:]
+    return float(err[0].split("allowed: dt <= ")[1].split()[0])
+
+
+def test_deck_dt_bound_is_the_pipelines(work, tmp_path):
+    """pack.in's bound is analysis.config.stable_dt's dt_max (rounded down to 4 digits) for both sizes."""
+    cfg = yaml.safe_load((REPO / "config.yaml").read_text())
+    for size in ("small", "large"):
+        rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, "size": size, "dt": "1e-3",
+                                                                   "pack_dir": tmp_path / "p"})
+        assert rc == 1 and not (tmp_path / "p").exists()
+        dt_max = stable_dt(cfg, size)["dt_max"]
+        assert dt_max * (1 - 1e-3) < refused_bound(out) <= dt_max, (size, out[-1000:])
+
+
+def test_shear_dt_bound_uses_the_packings_record(work, tmp_path):
+    """shear.in takes the sphere mass from the packing's pack_vars.in: 4x the mass is 2x the bound."""
+    pack = tmp_path / "pack"
+    shutil.copytree(work["pack"], pack)
+    rec = pack / "pack_vars.in"
+    lines = rec.read_text().splitlines()
+    (m,) = [float(l.split()[3]) for l in lines if l.startswith("variable pack_blk_mass ")]
+    rec.write_text("\n".join(f"variable pack_blk_mass string {4 * m!r}" if l.startswith("variable pack_blk_mass ")
+                             else l for l in lines) + "\n")
+    rc, out, log = run_deck(work["exe"], "shear.in", tmp_path, {**CI, "pack_dir": pack, "run_dir": tmp_path / "r",
+                                                                "dt": "1e-3"})
+    assert_refused(rc, out, log, f"the packing's {rec}")
+    assert refused_bound(out) == pytest.approx(2 * 6.898e-06, rel=2e-3)
+    assert not (tmp_path / "r").exists()
+

@@ -31,6 +31,19 @@ needint() {  # needint NAME MIN TEXT
 }
 root=$(get root)
 lib=$root/inputs/lib
+recval() { awk -v k="$2" '$1=="variable" && $2==k {print $4; exit}' "$1"; }   # recval FILE NAME
+# dt_stable MASS NSPH T SOURCE: dt within the pipeline's stability estimate (analysis/config.py
+# stable_dt, docs/pipeline.md "Cross-value checks" 1): dt <= dt_safety x dt_c, dt_c = 2/omega x
+# (sqrt(1+zeta^2) - zeta), omega = sqrt(k/m*), k = max(kn_pa, kt_pa) x thickness, m* = mass/spheres/2
+dt_stable() {
+  r=$(awk -v dt="$(get dt)" -v f="$(get dt_safety)" -v kn="$(get kn_pa)" -v kt="$(get kt_pa)" -v z="$(get zeta)" \
+          -v m="$1" -v ns="$2" -v t="$3" 'BEGIN{
+    k = (kn > kt ? kn : kt) * t; mr = m / ns / 2; w = sqrt(k / mr); dtc = 2 / w * (sqrt(1 + z * z) - z)
+    e = exp(log(10) * (int(log(f * dtc) / log(10) + 100) - 100 - 3))   # the bound rounded down to 4 digits
+    printf "%d %.4g %.4g %.4g %.4g", (dt + 0 <= f * dtc * (1 + 1e-9)), int(f * dtc / e) * e, dtc, k, mr }')
+  set -- $r "$4"
+  [ "$1" = 1 ] || fail "dt = $(get dt) is out of range (allowed: dt <= $2 s = dt_safety ($(get dt_safety)) x dt_c, the contact's stability limit: dt_c = 2/omega x (sqrt(1+zeta^2) - zeta) = $3 s, omega = sqrt(k/m*) with k = max(kn_pa, kt_pa) x blk_t = $4 N/m, m* = blk_mass / blk_nsph / 2 = $5 kg ($6), zeta = $(get zeta); a larger dt loses the blocks: give -var dt $2 or less; docs/pipeline.md)"
+}
 
 # ---- the engine that runs this deck and its build key --------------------------------------
 # engine/build.sh installs <prefix>/bin/ENGINE_KEY next to bin/liggghts (and lib/libliggghts.so);
@@ -121,6 +134,20 @@ if [ "$mode" = values ]; then
     [ -r "$pd/pack.restart" ] || fail "pack_dir = $pd has no readable pack.restart (the packing did not finish, or is not readable; run inputs/pack.in again)"
     [ -r "$pd/pack_vars.in" ] || fail "pack_dir = $pd has no readable pack_vars.in (the record of the packing variables: the packing did not finish or predates it; run inputs/pack.in again)"
   fi
+  # the time step: the packing's blocks (the shear: the mass, spheres and thickness the packing recorded;
+  # a record without pack_blk_mass predates it: the template's), this run's stiffness and damping
+  need dt_safety ">" 0 "0 < dt_safety <= 1: the fraction of the critical time step dt_c allowed (config numerics.dt_safety)"
+  need dt_safety "<=" 1 "0 < dt_safety <= 1: the fraction of the critical time step dt_c allowed (config numerics.dt_safety)"
+  m=$(recval "$tdir/info.in" blk_mass) ns=$(recval "$tdir/info.in" blk_nsph) t=$(recval "$tdir/info.in" blk_t)
+  src="$tdir/info.in"
+  if [ "$deck" = shear ]; then
+    rec=$pd/pack_vars.in
+    x=$(recval "$rec" pack_blk_mass); [ -n "$x" ] && m=$x
+    x=$(recval "$rec" pack_blk_nsph); [ -n "$x" ] && ns=$x
+    x=$(recval "$rec" pack_blk_t); [ -n "$x" ] && t=$x
+    src="the packing's $rec"
+  fi
+  dt_stable "$m" "$ns" "$t" "$src"
   key=$(engine_key)
   if [ "$deck" = pack ]; then
     # the record of this packing: moved to <pack_dir>/pack_vars.in by pack.in once pack.restart is written
@@ -129,7 +156,7 @@ if [ "$mode" = values ]; then
       for n in size nres ratio tdir seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model; do
         echo "variable pack_$n string $(get "$n")"
       done
-      awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph)$/ {print "variable pack_" $2 " string " $4}' "$tdir/info.in"
+      awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph|mass)$/ {print "variable pack_" $2 " string " $4}' "$tdir/info.in"
       # superquadric packings also record their contact moment model (it sets the restart's history layout)
       [ "$bm" = superquadric ] && echo "variable pack_sq_rolling string $(get sq_rolling)"
       echo "variable pack_engine_key string $key"
@@ -146,7 +173,6 @@ fi
 
 # ---- match (shear): packing record, checkpoint record --------------------------------------
 [ "$mode" = match ] || fail "checks.sh: unknown mode $mode"
-recval() { awk -v k="$2" '$1=="variable" && $2==k {print $4; exit}' "$1"; }
 same() {  # same A B: equal as numbers (1e-9 relative) when both are numbers, else as strings
   if isnum "$1" && isnum "$2"; then
     awk -v a="$1" -v b="$2" 'BEGIN{d=a-b; if (d<0) d=-d; m=(a<0?-a:a); if ((b<0?-b:b)>m) m=(b<0?-b:b); exit !(d<=1e-9*m)}'

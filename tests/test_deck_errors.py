@@ -126,6 +126,10 @@ VALUE_CASES = [
                                  "give -var dt 6.898e-06 or less"]),
     ("shear.in", {"dt": "1e-4"}, ["dt = 1e-4 is out of range (allowed: dt <= 6.898e-06 s", "the packing's"]),
     ("pack.in", {"dt_safety": "2"}, ["dt_safety = 2 is out of range (allowed: 0 < dt_safety <= 1"]),
+    # issue 21: a -var the deck does not define (it was silently ignored)
+    ("pack.in", {"szie": "small"}, ["-var szie is not a variable of inputs/pack.in", "did you mean size?"]),
+    ("shear.in", {"mu": "custom", "mu_slwo": "0.3"}, ["-var mu_slwo is not a variable of inputs/shear.in",
+                                                      "did you mean mu_slow?"]),
 ]
 
 

@@ -58,6 +58,8 @@ engine_key() {
 }
 
 if [ "$mode" = values ]; then
+  # a misspelled -var (szie) is refused first: the run would go on with the default
+  unknown_vars "$root/inputs/$deck.in" "$lib"/*.in
   # size: a template family under inputs/templates/<size>_n<nres>_r<ratio>
   sizes=$(ls -d "$root"/inputs/templates/*_n*_r* 2>/dev/null | sed 's|.*/||; s|_n[^_]*_r.*||' | sort -u | tr '\n' ' ')
   size=$(get size)

@@ -284,3 +284,49 @@ def test_shear_dt_bound_uses_the_packings_record(work, tmp_path):
     assert refused_bound(out) == pytest.approx(2 * 6.898e-06, rel=2e-3)
     assert not (tmp_path / "r").exists()
 
+
+SOFT = {"kn_pa": "1e3", "kt_pa": "1e3"}   # contacts that cannot carry the blocks: they fall out of the box
+
+
+def assert_lost(rc, out, log, stage):
+    """Exit code 1, one ERROR line naming the stage, last of stdout and log, nothing reported done."""
+    err = [l for l in out.splitlines() if l.startswith("ERROR")]
+    assert rc == 1 and len(err) == 1, (rc, out[-2000:])
+    assert last_line(out) == err[0] and last_line(log) == err[0]
+    assert f"ERROR: atoms lost during {stage} at t = " in err[0], err[0]
+    assert "PACK done" not in out and "SHEAR done" not in out
+
+
+def test_lost_atoms_stop_the_packing(work, tmp_path):
+    pack = tmp_path / "pack"
+    rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, **SOFT, "pack_dir": pack})
+    assert_lost(rc, out, log, "settling")
+    assert "no pack_vars.in written" in last_line(out)
+    assert not (pack / "pack_vars.in").exists() and not (pack / "pack.restart").exists()
+
+
+def test_lost_atoms_stop_the_reconsolidation(work, tmp_path):
+    before = snapshot(work["pack"])
+    run = tmp_path / "run"
+    rc, out, log = run_deck(work["exe"], "shear.in", tmp_path, {**CI, **SOFT, "pack_dir": work["pack"],
+                                                                "run_dir": run, "mu": "0.4", "d_shear": "0.005"})
+    assert_lost(rc, out, log, "re-consolidation")
+    assert not (run / "DONE").exists() and not (run / "restart" / "ckpt.restart").exists()
+    assert snapshot(work["pack"]) == before          # the packing it read is untouched
+
+
+def test_lost_atoms_stop_the_shear_at_a_checkpoint(work, tmp_path):
+    """Lost during the shear (no re-consolidation): the folder is left as its last checkpoint wrote it."""
+    run = tmp_path / "run"
+    rc, out, log = run_deck(work["exe"], "shear.in", tmp_path, {**CI, **SOFT, "pack_dir": work["pack"],
+                                                                "run_dir": run, "mu": "0.4", "d_shear": "0.005",
+                                                                "recon": "0", "ckpt_dt": "0.02"})
+    assert_lost(rc, out, log, "shear")
+    assert not (run / "DONE").exists()
+    resume = {l.split()[1]: float(l.split()[3]) for l in (run / "restart" / "resume.in").read_text().splitlines()}
+    ts = (run / "timeseries.csv").read_text().splitlines()
+    assert ts[0].startswith("time,") and len(ts) > 1
+    last_t = float(ts[-1].split(",")[0])
+    assert last_t == pytest.approx(resume["resume_time"], abs=1e-9), (ts[-1], resume)   # cut to the checkpoint
+    lost_step = int(last_line(out).split("(step ")[1].split(")")[0])
+    assert int(ts[-1].split(",")[-1]) < lost_step                                          # lost after it

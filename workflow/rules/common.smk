@@ -65,3 +65,9 @@ def specimen_runs(wc):
     if case not in CASES or seed not in SEEDS:
         return []
     return [f"{RES}/shear/{s}/seed{seed}/{case}/complete.json" for s in SIZES]
+
+
+def engine_tree(folder):
+    """Every file below folder, recursively: inputs of the engine rules (engine/build.sh hashes
+    subfolders too, e.g. src_superquadric/patches/)."""
+    return sorted(str(p) for p in Path(folder).rglob("*") if p.is_file())

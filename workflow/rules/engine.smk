@@ -1,13 +1,7 @@
 # Our LIGGGHTS build (content-addressed cache; a no-op relink when nothing changed).
 # The inputs are every file engine/build.sh hashes into its key (tests/test_engine_rule_inputs.py),
-# folders recursively (src_superquadric/patches/), so an edit never leaves a stale binary.
-
-
-def engine_tree(folder):
-    """Every file below folder, recursively (the build hashes subfolders too)."""
-    return sorted(str(p) for p in Path(folder).rglob("*") if p.is_file())
-
-
+# folders recursively (engine_tree, common.smk: src_superquadric/patches/), so an edit never leaves a
+# stale binary.
 rule engine:
     input:
         "engine/build.sh",

@@ -113,6 +113,16 @@ struct ContactTally
     double n_plastic;
     double n_interactions;   // interactions of the last step (pairs_on only)
 
+    // tangential springs of contacts that end: a contact's spring energy at its last step is kept
+    // in its history (slot espring); a step's force evaluation sums, over the contacts it
+    // advances, that slot before (e_t_kept) and after (e_t_upd) the step. Whatever the last
+    // step held and this step did not keep belongs to contacts that ended -- separated within
+    // one step, left the neighbour list, or a wall's history cleared -- and is booked as viscous
+    // dissipation in close_springs() (fix contact/energy, end of every step).
+    double e_t_upd[2], e_t_kept[2], e_t_last[2];
+    bool have_last;
+    double released;         // cumulative part of viscous[] from ended contacts' springs
+
     // histograms over (log10 v, log10 |Ft|) per kind
     bool hist_on;
     bool pairs_on;
@@ -145,14 +155,34 @@ struct ContactTally
         }
         wall_work = plastic_events = slip_events = contact_steps = interaction_steps = 0.0;
         n_interactions = 0.0;
+        for (int k = 0; k < 2; k++) e_t_upd[k] = e_t_kept[k] = e_t_last[k] = 0.0;
+        have_last = false;
+        released = 0.0;
         clear_pairs();
         begin_step();
     }
 
     void begin_step()
     {
-        for (int k = 0; k < 2; k++) elastic_n[k] = elastic_t[k] = n_contacts[k] = 0.0;
+        for (int k = 0; k < 2; k++) elastic_n[k] = elastic_t[k] = n_contacts[k] = e_t_upd[k] = e_t_kept[k] = 0.0;
         n_sliding = n_plastic = 0.0;
+    }
+
+    // end of a step: book the springs of contacts that ended (see e_t_upd); the first step of a
+    // process has no previous step to compare with
+    void close_springs()
+    {
+        for (int k = 0; k < 2; k++)
+        {
+            if (have_last)
+            {
+                const double gone = e_t_last[k] - e_t_kept[k];
+                viscous[k] += gone;
+                released += gone;
+            }
+            e_t_last[k] = e_t_upd[k];
+        }
+        have_last = true;
     }
 
     // fmin/fmax in the output unit; thickness > 0 makes it N/m (binning |Ft| / thickness)
@@ -385,8 +415,36 @@ struct CoulombStep
     double Ft_friction;    // the Coulomb limit xmu |Fn|
     double e_friction;     // slip work of this step (update_history only)
     double Fdamp[3];       // dashpot force (0 while sliding)
+    double vdamp[3];       // velocity across the dashpot (its work is Fdamp . vdamp dt): vtr here
+    double vrel;           // |vtr|: the speed of the paper's measure and of the histogram
     bool sliding;
 };
+
+// Constants of a tangential sub-model that the tally needs: which books (PP/PW), the contact
+// history slots of the previous dashpot force and of the spring energy, the spring stiffness,
+// and the key of a primitive wall (the sub-model object itself).
+struct TangentialSite
+{
+    int kind;
+    int damp_offset;
+    int espring_offset;
+    const void *self;
+};
+
+// The shear-history increment of tangential history (identical arithmetic): add vtr dt and
+// rotate the spring into the contact's tangent plane.
+template <class SurfacesIntersectData>
+inline void increment_shear(const SurfacesIntersectData &sidata, double *shear, double dt)
+{
+    const double enx = sidata.en[0], eny = sidata.en[1], enz = sidata.en[2];
+    shear[0] += sidata.vtr1 * dt;
+    shear[1] += sidata.vtr2 * dt;
+    shear[2] += sidata.vtr3 * dt;
+    const double rsht = shear[0]*enx + shear[1]*eny + shear[2]*enz;
+    shear[0] -= rsht * enx;
+    shear[1] -= rsht * eny;
+    shear[2] -= rsht * enz;
+}
 
 template <class SurfacesIntersectData>
 inline CoulombStep coulomb_step(const SurfacesIntersectData &sidata, double *shear, double shrmag_old_sq,
@@ -438,6 +496,7 @@ inline CoulombStep coulomb_step(const SurfacesIntersectData &sidata, double *she
     s.Ft[0] = Ft1; s.Ft[1] = Ft2; s.Ft[2] = Ft3;
     s.Ft_spring = Ft_spring; s.Ft_friction = Ft_friction; s.e_friction = e_friction;
     s.Fdamp[0] = Fdamp[0]; s.Fdamp[1] = Fdamp[1]; s.Fdamp[2] = Fdamp[2];
+    s.vdamp[0] = sidata.vtr1; s.vdamp[1] = sidata.vtr2; s.vdamp[2] = sidata.vtr3;
     s.sliding = sliding;
     return s;
 }
@@ -445,34 +504,43 @@ inline CoulombStep coulomb_step(const SurfacesIntersectData &sidata, double *she
 // The end of a tangential sub-model's surfacesIntersect shared by rate_dependent and rate_state:
 // the energy tally of the contact (spring energy, slip, dashpot and paper work, the histograms, the
 // block-pair interaction) and the force/torque application to the particles (and the wall work).
-// Ft1..Ft3 is the tangential force on i after the Coulomb cap; Ft_spring the spring's force
-// magnitude; damp_offset the contact history's slot of the previous dashpot force (updated here);
-// self keys a primitive wall; x are the atom positions (the torque arm of non-spherical particles).
+// cs: the step's tangential force on i and its parts; kt the spring stiffness; x the atom positions
+// (the torque arm of non-spherical particles).
 template <class SurfacesIntersectData, class ForceData>
 inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectData &sidata,
-                                       ForceData &i_forces, ForceData &j_forces, int kind, int nlocal,
-                                       double dt, bool update_history, const void *self,
-                                       double Ft1, double Ft2, double Ft3, double Ft_spring,
-                                       double Ft_friction, bool sliding, double kt, double e_friction,
-                                       const double Fdamp[3], int damp_offset, double vrel,
-                                       double enx, double eny, double enz, double *const *x)
+                                       ForceData &i_forces, ForceData &j_forces, const CoulombStep &cs,
+                                       const TangentialSite &site, double kt, int nlocal, double dt,
+                                       bool update_history, double *const *x)
 {
-    // energy tally (only on real steps, not in setup)
+    const int kind = site.kind;
+    const double Ft1 = cs.Ft[0], Ft2 = cs.Ft[1], Ft3 = cs.Ft[2];
+    const double enx = sidata.en[0], eny = sidata.en[1], enz = sidata.en[2];
+    const bool sliding = cs.sliding;
+    const double e_friction = cs.e_friction;
+    // energy tally: "stored now" on force evaluations of the run (computeflag: not in a pass of
+    // compute pair/gran/local), the cumulative books only on real steps
+    if (sidata.computeflag)
     {
         double wa;
         const double w = contact_weight(sidata.is_wall, sidata.j, nlocal, sidata.area_ratio, wa);
         const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-        tally.elastic_t[kind] += wa * 0.5 * Ft_spring * Ft_spring / kt;
+        const double e_spring = 0.5 * cs.Ft_spring * cs.Ft_spring / kt;
+        tally.elastic_t[kind] += wa * e_spring;
         if (update_history)
         {
+            double & e_slot = sidata.contact_history[site.espring_offset];
+            tally.e_t_kept[kind] += wa * e_slot;
+            tally.e_t_upd[kind] += wa * e_spring;
+            e_slot = e_spring;
             // |Ft| is the Coulomb limit when sliding (no dashpot then)
-            const double Ftmag = sliding ? Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
-            double * const damp_old = &sidata.contact_history[damp_offset];
-            // trapezoidal work of the dashpot over the displacement vtr dt
-            const double e_viscous = -0.5 * ((damp_old[0] + Fdamp[0]) * sidata.vtr1 +
-                                             (damp_old[1] + Fdamp[1]) * sidata.vtr2 +
-                                             (damp_old[2] + Fdamp[2]) * sidata.vtr3) * dt;
-            damp_old[0] = Fdamp[0]; damp_old[1] = Fdamp[1]; damp_old[2] = Fdamp[2];
+            const double Ftmag = sliding ? cs.Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
+            double * const damp_old = &sidata.contact_history[site.damp_offset];
+            // trapezoidal work of the dashpot over the displacement vdamp dt
+            const double e_viscous = -0.5 * ((damp_old[0] + cs.Fdamp[0]) * cs.vdamp[0] +
+                                             (damp_old[1] + cs.Fdamp[1]) * cs.vdamp[1] +
+                                             (damp_old[2] + cs.Fdamp[2]) * cs.vdamp[2]) * dt;
+            damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
+            const double vrel = cs.vrel;
             const double e_paper = Ftmag * vrel * dt;
             tally.friction[kind] += wa * e_friction;
             tally.paper[kind] += wa * e_paper;
@@ -490,7 +558,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
                                       sidata.vtr3 + sidata.vn*enz };
                 const uint64_t ki = tally.body_key(sidata.i);
                 const uint64_t kj = sidata.is_wall
-                    ? tally.wall_key(sidata.fix_mesh ? (const void*)sidata.fix_mesh : self)
+                    ? tally.wall_key(sidata.fix_mesh ? (const void*)sidata.fix_mesh : site.self)
                     : tally.body_key(sidata.j);
                 // wa carries the area ratio: ft, |Fn| and |Ft| become the applied forces
                 tally.add_pair_contact(kind, ki, kj, w, wa, ft, fabs(sidata.Fn), u, sidata.en,

@@ -177,6 +177,7 @@ void FixContactEnergy::pre_force(int) { tally.begin_step(); refresh_atom_pointer
 
 void FixContactEnergy::end_of_step()
 {
+  tally.close_springs();
   tally.flush();
   if (every > 0 && update->ntimestep % every == 0) write_histogram();
 }

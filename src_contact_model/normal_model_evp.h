@@ -233,8 +233,12 @@ namespace ContactModels
         delta_p[1] = Fe;
         delta_p[2] = Fd_eff;
       }
-      tally.elastic_n[kind] += wa * Fe * Fe * c.half_inv_kn;
-      tally.n_contacts[kind] += w;
+      // "stored now": not again in a pass of compute pair/gran/local (computeflag 0)
+      if (sidata.computeflag)
+      {
+        tally.elastic_n[kind] += wa * Fe * Fe * c.half_inv_kn;
+        tally.n_contacts[kind] += w;
+      }
 
       sidata.Fn = Fn;
       sidata.kn = kn;

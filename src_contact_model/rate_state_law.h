@@ -46,12 +46,28 @@
 
    A new contact starts at steady state of max(v_first, v_init).
 
+   Everything is computed from ln of the law's scale,
+       lnC(theta) = mu0/a - ln(2 v0) + (b/a) ln(v0 theta/dc),   mu = a asinh(v e^lnC),
+   so no exp(mu0/a) is ever formed (it overflows for a < mu0/709); for v e^lnC > e^18.5
+   asinh(x) = ln(2x) to round-off and mu is the log form a (ln 2 + ln v + lnC).
+
+   solve() is the implicit (backward-Euler) friction of a contact: given the trial force Ftr
+   of its spring + dashpot if it did not slip, and kdt = (kt + gammat/dt) dt, the force lost
+   per unit slip speed, it finds the slip speed w >= 0 and mu with
+       Ftr - kdt w = Fn mu,   mu = min(a asinh(w e^lnC), mu_max),
+   i.e. the law evaluated at the speed the contact slips at in this step, not at the speed
+   it had (an explicit mu(v) acts as a dashpot Fn a / v integrated explicitly: unstable
+   below v ~ Fn a dt / 2m). h(mu) = Ftr - Fn mu - kdt sinh(mu/a) e^-lnC is concave and
+   decreasing with h(0) = Ftr >= 0, so Newton started right of the root converges to it
+   monotonically and never leaves [root, start].
+
    Header only and free of LIGGGHTS types so the unit test can compile it alone.
 ------------------------------------------------------------------------- */
 
 #ifndef ICESHEAR_RATE_STATE_LAW_H
 #define ICESHEAR_RATE_STATE_LAW_H
 
+#include <algorithm>
 #include <cmath>
 
 namespace Iceshear {
@@ -60,12 +76,13 @@ struct RateStateLaw
 {
     double mu0, a, b, v0, dc, tc, mu_max, v_init;
     bool frictionless;   // a = b = mu0 = 0: mu = 0 (e.g. the lid-wall pair)
-    double c_arg;        // exp(mu0/a) / (2 v0)
+    double ln_c0;        // mu0/a - ln(2 v0): lnC at v0 theta = dc
     double b_over_a;
     double v0_over_dc;
+    double inv_a;
 
     RateStateLaw() : mu0(0), a(0), b(0), v0(1), dc(1), tc(0), mu_max(0), v_init(1),
-                     frictionless(true), c_arg(0), b_over_a(0), v0_over_dc(1) {}
+                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0) {}
 
     // law: 0 = aging (tc ignored, taken as 0), 1 = critical slip time tc
     RateStateLaw(double mu0_, double a_, double b_, double v0_, double dc_, double tc_,
@@ -73,19 +90,104 @@ struct RateStateLaw
         mu0(mu0_), a(a_), b(b_), v0(v0_), dc(dc_), tc(law == 1 ? tc_ : 0.0),
         mu_max(mu_max_), v_init(v_init_),
         frictionless(a_ == 0.0 && b_ == 0.0 && mu0_ == 0.0),
-        c_arg(a_ > 0.0 ? std::exp(mu0_ / a_) / (2.0 * v0_) : 0.0),
+        ln_c0(a_ > 0.0 ? mu0_ / a_ - std::log(2.0 * v0_) : 0.0),
         b_over_a(a_ > 0.0 ? b_ / a_ : 0.0),
-        v0_over_dc(v0_ / dc_)
+        v0_over_dc(v0_ / dc_),
+        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0)
     {}
+
+    // ln of the scale e^lnC = exp(psi/a)/(2 v0) at state theta
+    inline double ln_scale(const double theta) const
+    {
+        return ln_c0 + b_over_a * std::log(v0_over_dc * theta);
+    }
+
+    // a asinh(e^lx), capped; e^lx = v e^lnC. Above lx = 18.5, asinh(x) - ln(2x) < 1/(4x^2) < 3e-17
+    inline double mu_of_lx(const double lx) const
+    {
+        const double m = lx > 18.5 ? a * (0.69314718055994531 + lx) : a * std::asinh(std::exp(lx));
+        return m < mu_max ? m : mu_max;
+    }
 
     // friction coefficient at slip speed v >= 0 [m/s] and state theta > 0 [s]
     inline double mu(const double v, const double theta) const
     {
-        if (frictionless) return 0.0;
-        // v/(2 v0) exp(psi/a) = v exp(mu0/a)/(2 v0) (v0 theta/dc)^(b/a)
-        const double x = v * c_arg * std::exp(b_over_a * std::log(v0_over_dc * theta));
-        const double m = a * std::asinh(x);
-        return m < mu_max ? m : mu_max;
+        if (frictionless || !(v > 0.0)) return 0.0;
+        return mu_of_lx(std::log(v) + ln_scale(theta));
+    }
+
+    // the slip speed at which the (uncapped) law gives mu: sinh(mu/a) e^-lnC (log space:
+    // finite for any a > 0 and state)
+    inline double speed_of_mu(const double m, const double lnC) const
+    {
+        const double z = m * inv_a;
+        const double ls = z > 20.0 ? z - 0.69314718055994531 : std::log(std::sinh(z));
+        return std::exp(std::min(ls - lnC, 700.0));
+    }
+
+    struct Slip { double mu, w; int iterations; };
+
+    // implicit friction of one contact (see the header): Ftr >= 0 [N], fn = |Fn| [N],
+    // kdt > 0 [N s/m], lnC of the state the step ends in, mu_guess a start (e.g. mu at the
+    // contact's relative speed; used only if it lies right of the root)
+    inline Slip solve(const double Ftr, const double fn, const double kdt, const double lnC,
+                      const double mu_guess) const
+    {
+        Slip s = { 0.0, 0.0, 0 };
+        if (!(Ftr > 0.0)) return s;
+        if (frictionless || !(fn > 0.0)) { s.w = Ftr / kdt; return s; }
+        const double w_all = Ftr / kdt;      // the slip speed if the whole force let go
+        // the cap: at mu_max the law slips at speed_of_mu(mu_max); beyond it mu stays mu_max
+        const double mu_all = Ftr / fn;      // mu if the contact did not slip at all
+        if (mu_all >= mu_max && Ftr - kdt * speed_of_mu(mu_max, lnC) >= fn * mu_max)
+        {
+            s.mu = mu_max;
+            s.w = (Ftr - fn * mu_max) / kdt;
+            return s;
+        }
+        // starts right of the root (h <= 0): mu_all (nothing slips), mu at w_all (all slips),
+        // mu_max; the smallest is closest
+        const double lx_all = std::log(w_all) + lnC;
+        const double mu_w = lx_all > 18.5 ? a * (0.69314718055994531 + lx_all) : a * std::asinh(std::exp(lx_all));
+        double m = std::min(std::min(mu_all, mu_w), mu_max);
+        // e^-lnC once; out of double range only for absurd states (then the log-space speed)
+        const double eL = std::exp(-lnC);
+        const bool direct = eL > 0.0 && eL < 1e300 && m * inv_a < 700.0;
+        if (mu_guess > 0.0 && mu_guess < m && Ftr - fn * mu_guess - kdt * speed_of_mu(mu_guess, lnC) < 0.0)
+            m = mu_guess;
+        for (int it = 1; it <= 200; it++)
+        {
+            const double z = m * inv_a;
+            double w, dw;   // law's speed at m and its derivative in mu
+            if (direct)
+            {
+                // sinh and cosh from one expm1, without sinh's cancellation at small z
+                const double em = std::expm1(z), E = em + 1.0;
+                const double inv2E = 0.5 / E;
+                w = em * (em + 2.0) * inv2E * eL;
+                dw = (em * (em + 2.0) + 2.0) * inv2E * eL * inv_a;
+            }
+            else
+            {
+                w = speed_of_mu(m, lnC);
+                const double lc = z > 20.0 ? z - 0.69314718055994531 : std::log(std::cosh(z));
+                dw = std::exp(std::min(lc - lnC, 700.0)) * inv_a;
+            }
+            const double h = Ftr - fn * m - kdt * w;
+            const double hp = -fn - kdt * dw;
+            double mn = m - h / hp;           // h <= 0, hp < 0: mn <= m
+            if (!(mn > 0.0)) mn = 0.0;
+            s.iterations = it;
+            if (!(mn < m) || m - mn <= 1e-15 * m) { m = mn < m ? mn : m; break; }
+            m = mn;
+        }
+        s.mu = m;
+        // from the law (accurate also when w kdt << Ftr); the force balance then holds to
+        // round-off of Ftr: the caller takes |Ft| = Ftr - kdt w
+        s.w = speed_of_mu(m, lnC);
+        if (!(s.w > 0.0)) s.w = 0.0;
+        if (s.w > w_all) s.w = w_all;
+        return s;
     }
 
     // the unregularised log form (reference for tests and docs; -inf at v = 0)

@@ -89,26 +89,28 @@ namespace ContactModels
     double ** mu_fast;
     double v_low, v_high;
     int history_offset;
-    int damp_offset;
     std::vector<Iceshear::FrictionLaw> law;   // per type pair, flattened
     int ntypes;
     Iceshear::ContactTally & tally;
-    const int kind;
+    Iceshear::TangentialSite site;
 
   public:
     TangentialModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase *c) :
         TangentialModelBase(lmp, hsetup, c),
         mu_slow(NULL), mu_fast(NULL), v_low(0.0), v_high(0.0), ntypes(0),
-        tally(Iceshear::ContactTally::of(lmp)),
-        kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
+        tally(Iceshear::ContactTally::of(lmp))
     {
         history_offset = hsetup->add_history_value("shearx", "1");
         hsetup->add_history_value("sheary", "1");
         hsetup->add_history_value("shearz", "1");
+        site.kind = c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP;
+        site.self = this;
         // tangential dashpot force of the previous step, for its trapezoidal work
-        damp_offset = hsetup->add_history_value("rd_dampx", "1");
+        site.damp_offset = hsetup->add_history_value("rd_dampx", "1");
         hsetup->add_history_value("rd_dampy", "1");
         hsetup->add_history_value("rd_dampz", "1");
+        // the spring's energy at the last step, booked when the contact ends (a scalar)
+        site.espring_offset = hsetup->add_history_value("rd_espring", "0");
     }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -146,10 +148,6 @@ namespace ContactModels
 
     inline void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
-        const double enx = sidata.en[0];
-        const double eny = sidata.en[1];
-        const double enz = sidata.en[2];
-
         if(sidata.contact_flags)
             *sidata.contact_flags |= CONTACT_TANGENTIAL_MODEL;
 
@@ -159,29 +157,16 @@ namespace ContactModels
         const double dt = update->dt;
         // spring length^2 before this step's increment: its force is the start-of-step force
         const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
-
-        if (update_history) {
-          shear[0] += sidata.vtr1 * dt;
-          shear[1] += sidata.vtr2 * dt;
-          shear[2] += sidata.vtr3 * dt;
-
-          // rotate shear displacements
-          double rsht = shear[0]*enx + shear[1]*eny + shear[2]*enz;
-          shear[0] -= rsht * enx;
-          shear[1] -= rsht * eny;
-          shear[2] -= rsht * enz;
-        }
+        if (update_history) Iceshear::increment_shear(sidata, shear, dt);
 
         const double kt = sidata.kt;
         const double vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
         const double xmu = law[sidata.itype*(ntypes+1)+sidata.jtype].mu(vrel);
 
-        const Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, xmu, update_history);
-
-        Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, kind, atom->nlocal, dt,
-                                             update_history, this, cs.Ft[0], cs.Ft[1], cs.Ft[2], cs.Ft_spring,
-                                             cs.Ft_friction, cs.sliding, kt, cs.e_friction, cs.Fdamp,
-                                             damp_offset, vrel, enx, eny, enz, atom->x);
+        Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, xmu, update_history);
+        cs.vrel = vrel;
+        Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces,
+                                             cs, site, kt, atom->nlocal, dt, update_history, atom->x);
     }
 
     inline void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)
@@ -193,8 +178,10 @@ namespace ContactModels
         shear[0] = 0.0;
         shear[1] = 0.0;
         shear[2] = 0.0;
-        double * const damp_old = &scdata.contact_history[damp_offset];
+        double * const damp_old = &scdata.contact_history[site.damp_offset];
         damp_old[0] = damp_old[1] = damp_old[2] = 0.0;
+        // its spring energy is booked by the tally (close_springs) because no step keeps it
+        scdata.contact_history[site.espring_offset] = 0.0;
     }
 
     inline void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}

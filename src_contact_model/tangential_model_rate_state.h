@@ -108,29 +108,30 @@ namespace ContactModels
     double ** bb;
     double v0, dc, tc, law_switch, mu_max, v_init;
     int history_offset;
-    int damp_offset;
     int theta_offset;
     std::vector<Iceshear::RateStateLaw> law;   // per type pair, flattened
     int ntypes;
     Iceshear::ContactTally & tally;
-    const int kind;
+    Iceshear::TangentialSite site;
 
   public:
     TangentialModel(LAMMPS * lmp, IContactHistorySetup * hsetup, class ContactModelBase *c) :
         TangentialModelBase(lmp, hsetup, c),
         mu0(NULL), aa(NULL), bb(NULL), v0(0.0), dc(0.0), tc(0.0), law_switch(0.0), mu_max(0.0), v_init(0.0),
         ntypes(0),
-        tally(Iceshear::ContactTally::of(lmp)),
-        kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
+        tally(Iceshear::ContactTally::of(lmp))
     {
         history_offset = hsetup->add_history_value("shearx", "1");
         hsetup->add_history_value("sheary", "1");
         hsetup->add_history_value("shearz", "1");
-        damp_offset = hsetup->add_history_value("rs_dampx", "1");
+        site.kind = c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP;
+        site.self = this;
+        site.damp_offset = hsetup->add_history_value("rs_dampx", "1");
         hsetup->add_history_value("rs_dampy", "1");
         hsetup->add_history_value("rs_dampz", "1");
-        // a scalar: no sign flip when the pair is seen from the other atom
+        // scalars: no sign flip when the pair is seen from the other atom
         theta_offset = hsetup->add_history_value("rs_theta", "0");
+        site.espring_offset = hsetup->add_history_value("rs_espring", "0");
     }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -180,52 +181,112 @@ namespace ContactModels
             }
     }
 
+    // The friction is implicit in the slip speed (rate_state_law.h, solve()): the contact is a
+    // spring kt and dashpot gammat (Kelvin-Voigt) in series with a slider that slips at speed w
+    // with |Ft| = mu(w, theta) |Fn|. Backward Euler over the step: the trial force of spring +
+    // dashpot if nothing slipped, Ftr = -kt S_trial - gammat vtr, drops by kdt w,
+    // kdt = kt dt + gammat, along its own direction; w solves Ftr - kdt w = |Fn| mu(w, theta(w)),
+    // theta(w) the exact state update over the step at w. While w << |vtr| the contact acts as
+    // history's sticking spring + dashpot; in steady sliding (w = |vtr|) the dashpot carries
+    // nothing and |Ft| = mu(|vtr|) |Fn|, as in rate_dependent.
     inline void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)
     {
-        const double enx = sidata.en[0];
-        const double eny = sidata.en[1];
-        const double enz = sidata.en[2];
-
         if(sidata.contact_flags)
             *sidata.contact_flags |= CONTACT_TANGENTIAL_MODEL;
 
-        // shear history: identical arithmetic to tangential history
         double * const shear = &sidata.contact_history[history_offset];
+        double * const damp_old = &sidata.contact_history[site.damp_offset];
         const bool update_history = sidata.computeflag && sidata.shearupdate;
         const double dt = update->dt;
-        const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
-
-        if (update_history) {
-          shear[0] += sidata.vtr1 * dt;
-          shear[1] += sidata.vtr2 * dt;
-          shear[2] += sidata.vtr3 * dt;
-
-          // rotate shear displacements
-          double rsht = shear[0]*enx + shear[1]*eny + shear[2]*enz;
-          shear[0] -= rsht * enx;
-          shear[1] -= rsht * eny;
-          shear[2] -= rsht * enz;
-        }
-
         const double kt = sidata.kt;
-        const double vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
+        const double gt = sidata.gammat;
+        // the start-of-step force (spring + dashpot), for the slip's trapezoidal work
+        const double Fo[3] = { -kt*shear[0] + damp_old[0], -kt*shear[1] + damp_old[1], -kt*shear[2] + damp_old[2] };
+        const double vtr[3] = { sidata.vtr1, sidata.vtr2, sidata.vtr3 };
+        const double vrel = sqrt(vtr[0]*vtr[0] + vtr[1]*vtr[1] + vtr[2]*vtr[2]);
+        if (!update_history)
+        {
+            // a force evaluation that does not advance the contact (a run's set-up, compute
+            // pair/gran/local): the force the contact holds, as it left the last step (the solve
+            // below is for a step that moves the contact by vtr dt)
+            Iceshear::CoulombStep cs;
+            for (int k = 0; k < 3; k++) { cs.Ft[k] = Fo[k]; cs.Fdamp[k] = damp_old[k]; cs.vdamp[k] = vtr[k]; }
+            cs.Ft_spring = kt * sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
+            cs.Ft_friction = sqrt(Fo[0]*Fo[0] + Fo[1]*Fo[1] + Fo[2]*Fo[2]);
+            cs.e_friction = 0.0;
+            cs.sliding = false;
+            cs.vrel = vrel;
+            Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,
+                                                 dt, false, atom->x);
+            return;
+        }
+        double S[3] = { shear[0], shear[1], shear[2] };
+        Iceshear::increment_shear(sidata, S, dt);
+
         const Iceshear::RateStateLaw & rs = law[sidata.itype*(ntypes+1)+sidata.jtype];
-
-        // state: a new contact (theta = 0) starts at steady state of its first slip speed;
-        // afterwards theta follows the evolution law over this step at the speed vrel
+        const double fn = fabs(sidata.Fn);
         double * const theta_h = &sidata.contact_history[theta_offset];
-        double theta = *theta_h;
-        if (!(theta > 0.0)) theta = rs.theta_init(vrel);
-        else if (update_history) theta = rs.step(theta, vrel, dt);
-        if (update_history) *theta_h = theta;
-        const double xmu = rs.mu(vrel, theta);
 
-        const Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, xmu, update_history);
+        if (rs.frictionless || !(fn > 0.0))
+        {
+            // no friction to solve for (a frictionless pair, or no normal force): history's
+            // Coulomb step with mu = 0 -- the spring lets go, its energy booked as slip work
+            const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
+            Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, S, shrmag_old_sq, kt, 0.0, true);
+            cs.vrel = vrel;
+            shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2]; *theta_h = 0.0;
+            Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,
+                                                 dt, true, atom->x);
+            return;
+        }
+        const double Ftr_v[3] = { -kt*S[0] - gt*vtr[0], -kt*S[1] - gt*vtr[1], -kt*S[2] - gt*vtr[2] };
+        const double Ftr = sqrt(Ftr_v[0]*Ftr_v[0] + Ftr_v[1]*Ftr_v[1] + Ftr_v[2]*Ftr_v[2]);
+        const double kdt = kt*dt + gt;
 
-        Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, kind, atom->nlocal, dt,
-                                             update_history, this, cs.Ft[0], cs.Ft[1], cs.Ft[2], cs.Ft_spring,
-                                             cs.Ft_friction, cs.sliding, kt, cs.e_friction, cs.Fdamp,
-                                             damp_offset, vrel, enx, eny, enz, atom->x);
+        // state: a new contact (theta = 0) starts at steady state of its first relative speed;
+        // afterwards theta follows the evolution law exactly over this step at the slip speed w.
+        // w and theta(w) by fixed point from w = |vtr|: theta moves by ~ w dt/dc per step, so
+        // the second pass changes w by O(dt/dc) relative and a third is not needed.
+        const double theta_old = *theta_h;
+        const bool fresh = !(theta_old > 0.0);
+        double theta = fresh ? rs.theta_init(vrel) : rs.step(theta_old, vrel, dt);
+        double lnC = rs.ln_scale(theta);
+        Iceshear::RateStateLaw::Slip sl = rs.solve(Ftr, fn, kdt, lnC, rs.mu_of_lx(log(vrel) + lnC));
+        if (!fresh)
+        {
+            theta = rs.step(theta_old, sl.w, dt);
+            lnC = rs.ln_scale(theta);
+            sl = rs.solve(Ftr, fn, kdt, lnC, sl.mu);
+        }
+        *theta_h = theta;
+
+        // the force: Ftr shortened by kdt w along itself; the slip w dt F^ comes off the spring
+        Iceshear::CoulombStep cs;
+        const double Fmag = Ftr - kdt * sl.w > 0.0 ? Ftr - kdt * sl.w : 0.0;
+        const double f_over = Ftr > 0.0 ? Fmag / Ftr : 0.0;
+        const double wdt_over = Ftr > 0.0 ? sl.w * dt / Ftr : 0.0;
+        for (int k = 0; k < 3; k++)
+        {
+            cs.Ft[k] = Ftr_v[k] * f_over;
+            S[k] += wdt_over * Ftr_v[k];
+            // the dashpot moves at the elastic rate vtr - slip velocity (slip along -F^)
+            cs.vdamp[k] = vtr[k] + (wdt_over / dt) * Ftr_v[k];
+            cs.Fdamp[k] = -gt * cs.vdamp[k];
+        }
+        shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2];
+        cs.Ft_spring = kt * sqrt(S[0]*S[0] + S[1]*S[1] + S[2]*S[2]);
+        cs.Ft_friction = Fmag;
+        const double Fo_mag = sqrt(Fo[0]*Fo[0] + Fo[1]*Fo[1] + Fo[2]*Fo[2]);
+        // mean force of the step along the slipped displacement w dt
+        cs.e_friction = 0.5 * (Fo_mag + Fmag) * sl.w * dt;
+        // "at the limit" (the stick/slip split of the paper's measure): more of this step's
+        // tangential motion is slip than elastic deformation
+        const double ve2 = cs.vdamp[0]*cs.vdamp[0] + cs.vdamp[1]*cs.vdamp[1] + cs.vdamp[2]*cs.vdamp[2];
+        cs.sliding = sl.w * sl.w > ve2;
+        cs.vrel = vrel;
+
+        Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,
+                                             dt, true, atom->x);
     }
 
     inline void surfacesClose(SurfacesCloseData & scdata, ForceData&, ForceData&)
@@ -237,10 +298,12 @@ namespace ContactModels
         shear[0] = 0.0;
         shear[1] = 0.0;
         shear[2] = 0.0;
-        double * const damp_old = &scdata.contact_history[damp_offset];
+        double * const damp_old = &scdata.contact_history[site.damp_offset];
         damp_old[0] = damp_old[1] = damp_old[2] = 0.0;
         // the contact is gone: the next one starts fresh
         scdata.contact_history[theta_offset] = 0.0;
+        // its spring energy is booked by the tally (close_springs) because no step keeps it
+        scdata.contact_history[site.espring_offset] = 0.0;
     }
 
     inline void beginPass(SurfacesIntersectData&, ForceData&, ForceData&){}

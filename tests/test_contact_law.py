@@ -330,3 +330,42 @@ def test_tangential_dashpot_decays_as_damped_oscillator(liggghts, tmp_path, zeta
     e0 = 0.5 * M_SPHERE * 0.01**2
     assert ring_energy(th)[-1] + th["ce[5]"][-1] == pytest.approx(e0, rel=1e-3)
     assert th["ce[5]"][-1] > 0.9 * e0
+
+
+# ---------------------------------------------------------------------------------------
+# the books keep a spring whose contact ends, and count "stored now" once per step
+# ---------------------------------------------------------------------------------------
+SEPARATE = DECKS / "separate.in"
+
+
+def separate_rows(tmp_path, **v):
+    log = run_deck(SEPARATE, tmp_path, v)
+    blocks = thermo_blocks(log)
+    return blocks[0], blocks[1]
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("tangential", ["rate_dependent", "rate_state"])
+@pytest.mark.parametrize("pair", [0, 1])
+def test_spring_of_an_ended_contact_is_booked(liggghts, tmp_path, tangential, pair):
+    """A loaded contact that ends within one step (pair 0: a sphere lifted off a wall, whose
+    history LIGGGHTS clears; pair 1: a sphere lifted off a sphere, surfacesClose) held
+    E_t = |Ft|^2/(2 kt); no force does work in that step, so the books move E_t from stored
+    (f_ce[8]) to dissipated (viscous, f_ce[5]) -- to round-off (1e-9 of E_t). Before the fix the
+    viscous total did not move and E_t vanished from the books."""
+    load, after = separate_rows(tmp_path, tangential=tangential, pair=pair)
+    e_t = load["ce[8]"][-1]
+    assert e_t > 1e-8, "the spring was not loaded: the deck no longer tests this"
+    assert after["ce[8]"][-1] == 0.0
+    assert after["ce[5]"][-1] - load["ce[5]"][-1] == pytest.approx(e_t, rel=1e-9)
+
+
+@pytest.mark.engine
+def test_stored_energy_counted_once_with_compute_pair_gran_local(liggghts, tmp_path):
+    """compute pair/gran/local runs extra force passes (computeflag 0) on its output steps -- here
+    every step: the "stored now" sums (elastic_n, elastic_t, contacts) must equal a run without it,
+    bitwise (the same arithmetic in the same order). Before the fix they were doubled."""
+    a, _ = separate_rows(tmp_path / "plain", pair=1)
+    b, _ = separate_rows(tmp_path / "local", pair=1, local=1)
+    for col in ("ce[7]", "ce[8]", "ce[5]"):
+        assert np.array_equal(a[col], b[col]), col

@@ -24,7 +24,11 @@ from analysis.rate_state import RateState
 from liggghts_run import DECKS, REPO, run_cpp_unit, run_deck, thermo_blocks
 
 FN = 4.0          # kn delta0 = 4e6 N/m x 1e-6 m
-KT = 1.5e6        # tangential stiffness x thickness [N/m]
+# tangential stiffness x thickness [N/m]: the friction is implicit in the slip speed, so the
+# contact's slip follows the prescribed speed within a travel of mu Fn / KT (3e-13 m here, < 1
+# step); the closed forms are for a rigid contact, so the deck's contact is stiffened 1e7x
+ET = 1.5e15       # [Pa]
+KT = ET * 0.01
 DECK = DECKS / "rate_state_drag.in"
 
 
@@ -37,7 +41,8 @@ def law(**kw) -> RateState:
 def deck_vars(rs: RateState, segs, nthermo=100, **extra):
     """segs: three (speed, steps, dt) tuples."""
     v = {"mu0": rs.mu0, "A": rs.a, "B": rs.b, "V0": rs.v0, "Dc": rs.dc, "tc": rs.tc,
-         "law": 1 if rs.tc > 0 else 0, "mu_max": rs.mu_max, "v_init": rs.v_init, "nthermo": nthermo}
+         "law": 1 if rs.tc > 0 else 0, "mu_max": rs.mu_max, "v_init": rs.v_init, "nthermo": nthermo,
+         "Et": ET}
     for k, (speed, n, dt) in enumerate(segs, 1):
         v.update({f"v{k}": speed, f"n{k}": n, f"dt{k}": dt})
     v.update(extra)
@@ -60,8 +65,9 @@ def drag(tmp_path, rs, segs, nthermo=100, **extra):
                                   (1e-4, 0.01), (1e-2, 0.01)])
 def test_steady_state_friction(liggghts, tmp_path, v, tc):
     rs = law(tc=tc)
-    dt = 1e-9 / v   # 1e-9 m per step: the spring (<= 1.6 Fn / KT = 4.3e-6 m) loads in < 5000 steps
-    b = drag(tmp_path, rs, [(v, 6000, dt), (v, 2000, dt), (v, 1, dt)])
+    dt = 1e-9 / v   # 1e-9 m per step: the spring (<= 1.6 Fn / KT = 4.3e-9 m) loads in < 5 steps
+    # 20000 steps: the few loading steps age theta by ~0.5 %, which decays over Dc/v = 1000 steps
+    b = drag(tmp_path, rs, [(v, 20000, dt), (v, 2000, dt), (v, 1, dt)])
     # the first line of a run is LIGGGHTS' set-up force (no history update): the spring is at the
     # limit but not above it, so the sticking branch adds the dashpot force; skip it
     mu = b[1]["mu"][1:]
@@ -113,12 +119,16 @@ def test_velocity_step(liggghts, tmp_path, tc, dc, v1, v2, dx):
     want = rs.mu(v2, rs.theta_at(t, v2, theta1))
     sliding = np.abs(seg2["mu"] - want) <= 1e-6 * want
     if v2 < v1:
-        assert sliding.all()
-        # the first line of a run is the set-up force at the new speed with the old state:
-        # the direct effect alone, A ln(v2/v1) (log form) within both states' regularisation bounds
-        jump = seg2["mu"][0] - mu1
-        bound = rs.a * (math.exp(-2 * rs.mu_log(v1, theta1) / rs.a) + math.exp(-2 * rs.mu_log(v2, theta1) / rs.a))
-        assert jump == pytest.approx(rs.a * math.log(v2 / v1), abs=bound + 1e-9)
+        # the first line of a run is the set-up force: the force the contact held (it does not
+        # advance the contact); from the first step on it slides at the law's mu(v2, theta(t))
+        assert seg2["mu"][0] == pytest.approx(mu1, rel=1e-9)
+        assert sliding[1:].all()
+        # the direct effect: the drop at the first output, less the state's own change by then
+        # (log form), is A ln(v2/v1) within both states' regularisation bounds
+        th_1 = float(rs.theta_at(t[1], v2, theta1))
+        jump = seg2["mu"][1] - mu1 - (rs.mu_log(v2, th_1) - rs.mu_log(v2, theta1))
+        bound = rs.a * (math.exp(-2 * rs.mu_log(v1, theta1) / rs.a) + math.exp(-2 * rs.mu_log(v2, th_1) / rs.a))
+        assert jump == pytest.approx(rs.a * math.log(v2 / v1), abs=bound + 1e-6)
     else:
         # the spring needs (mu2 - mu1) Fn / KT ~ 2e-6 m to reach the higher limit: stick until then
         reload = (rs.mu(v2, theta1) - mu1) * FN / KT / v2

@@ -140,6 +140,59 @@ int main()
     // tiny but positive speeds do not overflow the state update
     check(std::isfinite(aging.step(1.0, 1e-300, 1e-6)) && aging.step(1.0, 1e-300, 1e-6) > 1.0, "step at v = 1e-300", aging.step(1.0, 1e-300, 1e-6), 1.0);
 
+    // no overflow for a < mu0/709 (exp(mu0/a) = inf in a direct evaluation): mu(0) = 0, and the
+    // log form at steady state of v0 (mu0) within a exp(-2 mu0/a)
+    {
+        const Iceshear::RateStateLaw tiny(mu0, 1e-4, 1e-4, V0, Dc, tc, 0, 5.0, 1e-6);
+        check(tiny.mu(0.0, 1.0) == 0.0, "a = 1e-4: mu(0) = 0", tiny.mu(0.0, 1.0), 0.0);
+        check(tiny.mu(1e-30, Dc / V0) < 0.872, "a = 1e-4: mu(1e-30) below mu0", tiny.mu(1e-30, Dc / V0), 0.872);
+        check(rel(tiny.mu(V0, Dc / V0), mu0, 1e-12), "a = 1e-4: mu(v0, dc/v0) = mu0", tiny.mu(V0, Dc / V0), mu0);
+        const Iceshear::RateStateLaw::Slip s = tiny.solve(0.5, 1.0, 10.0, tiny.ln_scale(Dc / V0), 0.3);
+        check(std::isfinite(s.mu) && s.mu <= 0.5 && s.w >= 0.0, "a = 1e-4: solve finite", s.mu, 0.5);
+    }
+
+    // implicit friction: Ftr - kdt w = fn mu(w), mu = a asinh(w e^lnC), for a range of loads,
+    // states and stiffnesses; mu and w agree with the law to 1e-12 and the force balance to
+    // 1e-12 Ftr (round-off of the Newton iterate, which stops at 1e-15 relative)
+    {
+        const double loads[] = {1e-6, 0.2, 0.8, 1.0, 1.03, 1.2, 3.0, 40.0};
+        const double kdts[] = {1e-3, 16.0, 1e4};
+        const double thetas[] = {1e-4, 1e-1, 1.0, 1e3};
+        bool ok = true; int worst_it = 0;
+        for (double F : loads) for (double kdt : kdts) for (double th : thetas) {
+            const double lnC = aging.ln_scale(th);
+            for (double guess : {0.0, 0.5, 1.0, 2.0}) {
+                const Iceshear::RateStateLaw::Slip s = aging.solve(F, 1.0, kdt, lnC, guess);
+                const double mu_w = s.w > 0.0 ? A * std::asinh(s.w * std::exp(lnC)) : 0.0;
+                const double bal = F - kdt * s.w - 1.0 * s.mu;
+                if (!(s.w >= 0.0) || !(std::fabs(mu_w - s.mu) <= 1e-12 * (s.mu + 1e-300) + 1e-15) ||
+                    !(std::fabs(bal) <= 1e-12 * F)) {
+                    ok = false;
+                    std::printf("  solve F=%g kdt=%g th=%g guess=%g: mu=%.17g mu(w)=%.17g w=%g bal=%g\n",
+                                F, kdt, th, guess, s.mu, mu_w, s.w, bal);
+                }
+                if (s.iterations > worst_it) worst_it = s.iterations;
+            }
+        }
+        check(ok, "solve: force balance and law", 0, 0);
+        check(worst_it <= 12, "solve: at most 12 Newton iterations (7 measured)", worst_it, 12);
+        // steady sliding: the trial force of a contact slipping at v is Fn mu_ss(v) + kdt v
+        for (double v : {1e-6, 1e-5, 1e-4, 1e-2}) {
+            const double th = Dc / v, lnC = aging.ln_scale(th), kdt = 16.0;
+            const double F = aging.mu(v, th) + kdt * v;
+            const Iceshear::RateStateLaw::Slip s = aging.solve(F, 1.0, kdt, lnC, 0.5);
+            std::snprintf(what, sizeof what, "solve: steady sliding at %g recovers v", v);
+            check(rel(s.w, v, 1e-9), what, s.w, v);
+        }
+        // nothing to hold: no force; no normal force: all slips, no friction; the cap
+        const Iceshear::RateStateLaw::Slip z = aging.solve(0.0, 1.0, 16.0, 0.0, 0.5);
+        check(z.mu == 0.0 && z.w == 0.0, "solve: Ftr = 0", z.w, 0.0);
+        const Iceshear::RateStateLaw::Slip f0 = aging.solve(2.0, 0.0, 16.0, 0.0, 0.5);
+        check(f0.mu == 0.0 && rel(f0.w, 2.0 / 16.0, 1e-15), "solve: Fn = 0", f0.w, 2.0 / 16.0);
+        const Iceshear::RateStateLaw::Slip c = capped.solve(1e4, 1.0, 16.0, capped.ln_scale(1.0), 0.5);
+        check(c.mu == 1.5 && rel(c.w, (1e4 - 1.5) / 16.0, 1e-15), "solve: at the cap", c.w, (1e4 - 1.5) / 16.0);
+    }
+
     // parameter checks
     check(Iceshear::rate_state_error(mu0, A, B, V0, Dc, tc, 0, 5, 1e-6) == 0, "valid accepted", 0, 0);
     check(Iceshear::rate_state_error(mu0, A, B, V0, Dc, tc, 1, 5, 1e-6) == 0, "valid slip-time accepted", 0, 0);

@@ -250,6 +250,31 @@ def test_bad_pack_value_leaves_an_earlier_packing_untouched(work, tmp_path):
     assert snapshot(pack) == before
 
 
+
+def test_failed_repack_leaves_the_finished_packing_whole(work, tmp_path):
+    """A re-pack into the folder of a finished packing that fails while running (atoms lost) leaves that
+    packing byte-identical (its partial output is in .partial/); a good re-pack then replaces it whole."""
+    pack = tmp_path / "pack"
+    shutil.copytree(work["pack"], pack)
+    before = snapshot(pack)
+    assert "pack_vars.in" in before and "pack.restart" in before and not any(k.startswith(".") for k in before)
+    rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, **SOFT, "pack_dir": pack})
+    assert_lost(rc, out, log, "settling")
+    assert "an earlier packing in pack_dir is kept as it was" in last_line(out)
+    after = snapshot(pack)
+    assert {k: v for k, v in after.items() if not k.startswith(".partial/")} == before
+    assert ".partial/dump/pack_initial.dump" in after           # the failed run wrote only into its stage
+    # a good re-pack (another seed) replaces every file of the packing and leaves no stage behind
+    rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, "seed": "2", "pack_dir": pack})
+    assert rc == 0 and "PACK done" in out, out[-2000:]
+    new = snapshot(pack)
+    assert not any(k.startswith(".") for k in new), sorted(new)
+    assert set(new) == set(before)
+    for f in ("pack.restart", "pack_info.csv", "pack_vars.in", "dump/pack_initial.dump", "dump/pack_final.dump"):
+        assert new[f] != before[f], f
+    assert "variable pack_seed string 2" in new["pack_vars.in"].decode()
+
+
 # ------------------------------------------------------------- issue 21: time step, lost atoms
 def refused_bound(out: str) -> float:
     """The bound [s] of a refused dt (the number after 'allowed: dt <=')."""

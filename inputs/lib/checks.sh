@@ -152,7 +152,9 @@ if [ "$mode" = values ]; then
   dt_stable "$m" "$ns" "$t" "$src"
   key=$(engine_key)
   if [ "$deck" = pack ]; then
-    # the record of this packing: moved to <pack_dir>/pack_vars.in by pack.in once pack.restart is written
+    # the record of this packing, in the staging folder <pack_dir>/.partial of this run (pack.in writes
+    # its outputs there and lib/commit_pack.sh moves them, the record last, into <pack_dir> at the end)
+    rm -rf "$outdir/.partial" && mkdir -p "$outdir/.partial" || fail "cannot make the staging folder $outdir/.partial"
     {
       echo "# inputs/pack.in: what this packing was made with (inputs/shear.in compares; docs/decks.md)"
       for n in size nres ratio tdir seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model; do
@@ -162,7 +164,7 @@ if [ "$mode" = values ]; then
       # superquadric packings also record their contact moment model (it sets the restart's history layout)
       [ "$bm" = superquadric ] && echo "variable pack_sq_rolling string $(get sq_rolling)"
       echo "variable pack_engine_key string $key"
-    } > "$outdir/.pack_vars.pending"
+    } > "$outdir/.partial/pack_vars.in"
   fi
   made=$(printf '%s' "$created" | tr ' ' ',')
   verdict "shell rm $out

@@ -116,108 +116,15 @@ def template_name(config: dict, size: str) -> str:
     return f"{size}_n{b['resolution']}_r{b['ratio']:g}"
 
 
-def _g(x) -> str:
-    return f"{x:.10g}" if isinstance(x, float) else str(x)
-
-
-def common_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
-    """Variables shared by pack.in and shear.in (names from inputs/lib/vars.in, docs/decks.md)."""
-    from .config import block_model, box_flange, schema_default, size_dt
-
-    b = config["block_sizes"][size]
-    m = config["material"]
-    e = config["engine"]
-    return {
-        "root": ".",
-        "size": size,
-        "nres": b["resolution"],
-        "ratio": _g(float(b["ratio"])),
-        "tdir": tdir,
-        "seed": seed,
-        "L": _g(float(config["box"]["length"])),
-        "H": _g(float(config["box"]["target_height"])),
-        "flange": _g(box_flange(config)),
-        "sigma_n": _g(float(config["loading"]["sigma_n"])),
-        "rho": _g(float(m["density"])),
-        "g": _g(float(m["gravity"])),
-        "dt": _g(size_dt(config, size)),
-        "zeta": _g(float(m["damping_ratio"])),
-        "kn_pa": _g(float(m["normal_stiffness"])),
-        "kt_pa": _g(float(m["tangential_stiffness"])),
-        "plastic_pa": _g(float(m["plastic_limit"])),
-        "normal_model": e["normal_model"],
-        "tangential_model": e["tangential_model"],
-        "energy": int(bool(e["energy"])),
-        "integrator": e.get("integrator", schema_default("engine", "integrator")),
-    } | ({"zwall": _g(float(config["box"]["wall_half_depth"]))} if config["box"].get("wall_half_depth") else {}) \
-      | _dt_safety(config) \
-      | ({"block_model": "superquadric"} if block_model(config, size) == "superquadric" else {})
-
-
-def _dt_safety(config: dict) -> dict:
-    """The decks check dt <= dt_safety x dt_c as analysis.config does; numerics.dt_safety is given to them
-    only when it is not the deck's default (inputs/lib/vars.in), so default runs keep their variables."""
-    from .config import schema_default
-
-    f = float(config["numerics"].get("dt_safety", schema_default("numerics", "dt_safety")))
-    return {} if f == DECK_DT_SAFETY else {"dt_safety": _g(f)}
-
-
-DECK_DT_SAFETY = 0.5    # inputs/lib/vars.in dt_safety
-
-
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
-    v = common_vars(config, size, seed, tdir)
-    v["mu_pack"] = _g(float(config["material"]["mu_pack"]))
-    v["settle_max"] = _g(float(config["numerics"]["settle_time"]))
-    if config["numerics"].get("ke_block") is not None:
-        v["ke_block"] = _g(float(config["numerics"]["ke_block"]))
-    return v
+    """Variables of inputs/pack.in: the rows of analysis/params.py the pipeline gives the packing."""
+    from .params import Ctx, deck_vars
+
+    return deck_vars("pack", Ctx(config, size, seed, tdir))
 
 
 def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str) -> dict:
-    """Variables of inputs/shear.in (its header lists them); run_dir is added by run_deck."""
-    from .config import case_params, fig5_window, schema_default, size_dt
+    """Variables of inputs/shear.in (analysis/params.py); run_dir is added by run_deck."""
+    from .params import Ctx, deck_vars
 
-    p = case_params(config, case)
-    n = config["numerics"]
-    ld = config["loading"]
-    dt = size_dt(config, size)
-    v = common_vars(config, size, seed, tdir)
-    v |= {
-        "pack_dir": pack_dir,
-        "mu": "custom",          # generic: any case is given by its four numbers (inputs/lib/friction_custom.in)
-        "mu_slow": _g(p["mu_slow"]),
-        "mu_fast": _g(p["mu_fast"]),
-        "v_low": _g(p["v_low"]),
-        "v_high": _g(p["v_high"]),
-        "v_shear": _g(float(ld["shear_velocity"])),
-        "d_shear": _g(float(ld["displacement"])),
-        "ts_dt": _g(float(n["timeseries_interval"])),
-        "dump_dt": _g(float(n["dump_interval"])),
-        "ckpt_dt": _g(float(n["checkpoint_interval"])),
-        "thermo_dt": _g(float(n["progress_interval"])),
-        "hist_every": max(1, int(round(float(n["histogram_interval"]) / dt))),
-        "t_vramp": _g(float(ld.get("ramp_time", schema_default("loading", "ramp_time")))),
-        # histogram snapshot at the start of Fig. 5's steady window (analysis/window.py subtracts it)
-        "hist_win": _g(float(fig5_window(config)[0] or 0.0)),
-        # shear deck only: the packing keeps its dashpot, so a variant shears the baseline's specimen
-        "tdamp": "on" if config["material"].get("tangential_damping",
-                                                 schema_default("material", "tangential_damping")) else "off",
-    }
-    # optional (the deck's defaults when absent; set by the scaling configurations, docs/scaling.md)
-    if n.get("ke_block") is not None:
-        v["ke_block"] = _g(float(n["ke_block"]))
-    if n.get("histogram_force_range") is not None:
-        v["hist_fmin"], v["hist_fmax"] = (_g(float(x)) for x in n["histogram_force_range"])
-    rc = {**schema_default("numerics", "reconsolidation"), **n.get("reconsolidation", {})}
-    v |= {"recon": int(bool(rc["enabled"])), "recon_min": _g(float(rc["min_time"])),
-          "recon_max": _g(float(rc["max_time"]))}
-    if p["law"] == "rate_state":
-        # the shear runs tangential rate_state on the packing made with engine.tangential_model
-        # (shear.in converts it: inputs/lib/convert_pack.in)
-        rs = p["rs"]
-        v |= {"tangential_shear": "rate_state", "rs_mu0": _g(rs["mu0"]), "rs_A": _g(rs["A"]),
-              "rs_B": _g(rs["B"]), "rs_V0": _g(rs["V0"]), "rs_Dc": _g(rs["Dc"]), "rs_tc": _g(rs["t_c"]),
-              "rs_law": rs["law"], "rs_mu_max": _g(rs["mu_max"]), "rs_v_init": _g(rs["v_init_min"])}
-    return v
+    return deck_vars("shear", Ctx(config, size, seed, tdir, case=case, pack_dir=pack_dir))

@@ -3,13 +3,16 @@
 CORES ?= 2
 PY := .venv/bin/python
 
-.PHONY: engine engine-superquadric test test-fast test-engine test-slurm campaign ci-campaign bench clean-results
+.PHONY: engine engine-superquadric deck-interface test test-fast test-engine test-slurm campaign ci-campaign bench clean-results
 
 engine:            ## build (or re-link the cached) engine: bin/liggghts, lib/libliggghts.so
 	bash engine/build.sh
 
 engine-superquadric: ## the second build for flat-faced superquadric blocks: bin/liggghts-superquadric (docs/superquadric.md)
 	bash engine/build.sh superquadric
+
+deck-interface:    ## write the generated blocks of inputs/lib/vars.in, checks.in, checks.sh, docs/decks.md from analysis/params.py
+	$(PY) tools/make_deck_interface.py
 
 test: engine engine-superquadric  ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py)
 	$(PY) -m pytest -q tests

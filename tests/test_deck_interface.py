@@ -1,0 +1,246 @@
+"""Issue 22, section 2: the run interface declared once (analysis/params.py).
+
+(a) the generated blocks of inputs/lib/vars.in, checks.in, checks.sh and docs/decks.md are what the
+    registry gives (tools/make_deck_interface.py --check);
+(b) one row added to a copy of the registry reaches the defaults, the names checks.in passes, the
+    allowed values of checks.sh (and checks.sh refuses a bad value of it) and the docs table;
+(c) pack_vars/shear_vars, now a loop over the registry, give byte-identical variables (json.dumps, the
+    Snakemake param) to the hand-written functions of main before the registry (commit 99b9ff2) for
+    config.yaml and every configuration under config/, so no job of the campaign or the studies reruns.
+Unit tier: no engine (checks.sh runs as a plain shell script, as the decks' `shell` runs it).
+"""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import pytest
+import yaml
+
+from analysis.config import merge_configs
+from analysis.jobs import pack_vars, shear_vars
+from analysis.params import BOTH, PARAMS, SHEAR, Param, param
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+import make_deck_interface as MK  # noqa: E402
+
+LEGACY = "99b9ff2"      # main before the registry: jobs.py's hand-written pack_vars/shear_vars
+
+
+# ----------------------------------------------------------------------------- (a) generated == registry
+def test_generated_blocks_are_the_registrys():
+    assert MK.main(["--check"]) == 0
+
+
+def test_check_sees_a_hand_edit(tmp_path):
+    """The check compares the whole block: a default edited by hand in vars.in is a difference."""
+    root = _copy_repo(tmp_path)
+    f = root / "inputs/lib/vars.in"
+    f.write_text(f.read_text().replace("variable sigma_n     index 5760 ", "variable sigma_n     index 5000 "))
+    assert MK.main(["--check"], root=root) == 1
+    assert MK.main([], root=root) == 0 and MK.main(["--check"], root=root) == 0
+    assert "variable sigma_n     index 5760 " in f.read_text()
+
+
+def test_vars_in_defaults_are_the_registrys():
+    """Every `variable NAME index DEFAULT` of vars.in is a row with that default, and every row defined in
+    vars.in is there (the hand-written part defines only string variables the decks set)."""
+    got = dict(re.findall(r"^variable\s+(\S+)\s+index\s+(\S+)", (ROOT / "inputs/lib/vars.in").read_text(), re.M))
+    assert got == {p.name: p.default for p in PARAMS if p.where == "lib/vars.in"}
+
+
+def test_registry_config_keys_are_in_the_schema():
+    """The config key of each row the pipeline sets names a key of the schema (docs column 'config')."""
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    defs = schema.get("definitions", {})
+
+    def has(node, keys):
+        for k in keys:
+            if "$ref" in node:
+                node = defs[node["$ref"].split("/")[-1]]
+            props = node.get("properties") or {}
+            if k in props:
+                node = props[k]
+            elif k.startswith("<") and (node.get("additionalProperties") or node.get("patternProperties")):
+                extra = node.get("additionalProperties") or next(iter(node["patternProperties"].values()))
+                node = extra if isinstance(extra, dict) else {}
+            else:
+                return False
+        return True
+
+    for p in PARAMS:
+        if not p.config or p.config.startswith("("):
+            continue
+        key = re.split(r"[ \[]", p.config)[0]
+        assert has(schema, key.split(".")), (p.name, p.config)
+
+
+# ----------------------------------------------------------------------------- (b) a new row
+def _copy_repo(tmp_path: Path) -> Path:
+    """The files the generator writes and checks.sh reads, in a tmp root."""
+    root = tmp_path / "repo"
+    shutil.copytree(ROOT / "inputs", root / "inputs")
+    (root / "docs").mkdir(parents=True)
+    shutil.copy(ROOT / "docs/decks.md", root / "docs/decks.md")
+    (root / "engine").mkdir()
+    shutil.copy(ROOT / "engine/user.whitelist", root / "engine/user.whitelist")
+    return root
+
+
+NEW_ROWS = [
+    Param("foo_len", "0.25", "m", "a new length of the box", check="gt0", config="box.foo_len", decks=BOTH,
+          value=lambda c: "0.25"),
+    Param("foo_mode", "sharp", "–", "a new switch of the shear", check=(("sharp", "a sharp one"), ("soft", "a soft one")),
+          decks=SHEAR, value=lambda c: "soft"),
+]
+
+
+def _values(root: Path, params: list[Param], deck: str, **over) -> list[str]:
+    """name=value of every row of vars.in (its defaults, with the paths of root), as checks.in passes them."""
+    v = {p.name: p.default for p in params if p.where == "lib/vars.in"}
+    v |= {"root": str(root), "tdir": str(root / "inputs/templates/small_n2_r2"), "y_split": "0.2",
+          "pack_dir": str(root / "pack"), "run_dir": str(root / "run"), "tangential_shear": "rate_dependent",
+          "dt": "5e-6", "mu_slow": "-", "mu_fast": "-", "engine_key": "-", "made": "-"}
+    v |= over
+    return [f"{k}={x}" for k, x in v.items()]
+
+
+def _checks_sh(root: Path, params: list[Param], deck: str = "pack", **over) -> str:
+    """Run the values stage of checks.sh; the verdict include it wrote (ERROR line or pass)."""
+    out = root / "check" / ".deck_check.in"
+    subprocess.run(["/bin/sh", str(root / "inputs/lib/checks.sh"), "values", str(out), deck,
+                    *_values(root, params, deck, **over)], check=True, timeout=60)
+    return out.read_text()
+
+
+def test_a_new_row_reaches_the_decks_the_checks_and_the_docs(tmp_path):
+    root = _copy_repo(tmp_path)
+    params = PARAMS + NEW_ROWS
+    assert MK.main(["--check"], root=root, params=params) == 1        # the copy is the registry's without them
+    assert MK.main([], root=root, params=params) == 0
+    assert MK.main(["--check"], root=root, params=params) == 0
+
+    vars_in = (root / "inputs/lib/vars.in").read_text()
+    assert re.search(r"^variable foo_len\s+index 0\.25\s+# a new length of the box \[m\]$", vars_in, re.M)
+    assert re.search(r"^variable foo_mode\s+index sharp\s+# a new switch of the shear$", vars_in, re.M)
+    checks_in = (root / "inputs/lib/checks.in").read_text()
+    assert "foo_len=${foo_len}" in checks_in and "foo_mode=${foo_mode}" in checks_in
+    sh = (root / "inputs/lib/checks.sh").read_text()
+    assert re.search(r"^gt0_vars='[^']*\bfoo_len'", sh, re.M) and "allowed_foo_len='a number > 0'" in sh
+    assert re.search(r"^enum_vars='[^']*\bfoo_mode'", sh, re.M) and "values_foo_mode='sharp soft'" in sh
+    docs = (root / "docs/decks.md").read_text()
+    assert "| `foo_len` | 0.25 | m | > 0 | `box.foo_len` | a new length of the box |" in docs
+    assert "| `foo_mode` | `sharp` | – | `sharp` \\| `soft` | – | a new switch of the shear |" in docs
+    # everything else of the files is as before: the hand-written parts stay
+    for path, (now, _) in MK.outputs(ROOT).items():
+        new = (root / path).read_text()
+        if path.endswith("checks.in"):      # one command, wrapped anew: compare its words
+            assert [w for w in new.replace("&\n", " ").split() if "foo_" not in w] == now.replace("&\n", " ").split()
+        else:                                # the rows' own lines, and their names in the lists
+            lines = [l for l in new.splitlines() if not re.match(r"(variable foo_|allowed_foo_|values_foo_|\| `foo_)", l)]
+            assert [re.sub(r" foo_\w+(?=')", "", l) for l in lines] == now.splitlines(), path
+
+    # the generated checks run: defaults pass, a bad value of a new row is refused with its message
+    assert "ERROR" not in _checks_sh(root, params)
+    assert 'print "ERROR: foo_len = -1 is out of range (allowed: a number > 0)"' in _checks_sh(root, params, foo_len="-1")
+    assert ('print "ERROR: foo_mode = blunt is not allowed (allowed: sharp = a sharp one, soft = a soft one)"'
+            in _checks_sh(root, params, foo_mode="blunt"))
+    # and the pipeline gives them to the decks of their rows
+    from analysis.params import Ctx, deck_vars
+    ctx = Ctx(yaml.safe_load((ROOT / "config.yaml").read_text()), "small", 1, "t", case="ratedep", pack_dir="p")
+    assert deck_vars("pack", ctx, params)["foo_len"] == "0.25" and "foo_mode" not in deck_vars("pack", ctx, params)
+    assert deck_vars("shear", ctx, params)["foo_mode"] == "soft"
+
+
+def test_the_committed_checks_keep_their_messages(tmp_path):
+    """The messages of the checks that are now generated are the hand-written ones of before (the deck
+    error tests run them through the engine; here without it, every generated kind once)."""
+    root = _copy_repo(tmp_path)
+    cases = {
+        "energy=2": "energy = 2 is not allowed (allowed: 0 = no fix contact/energy, 1 = fix contact/energy)",
+        "tdamp=no": "tdamp = no is not allowed (allowed: on = tangential dashpot of sticking contacts, off = none)",
+        "recon=2": "recon = 2 is not allowed (allowed: 0 = shear the packing as it is, 1 = re-consolidate it "
+                   "with this case's friction first)",
+        "hist_pairs=maybe": "hist_pairs = maybe is not allowed (allowed: yes = also the block-pair histogram, "
+                            "no = sphere contacts only)",
+        "integrator=rigid": "integrator = rigid is not allowed (allowed: planar = fix multisphere/planar, "
+                            "multisphere = stock fix multisphere)",
+        "block_model=cube": "block_model = cube is not allowed (allowed: clump = multisphere clumps, superquadric = "
+                            "flat-faced superquadric blocks; inputs/lib/block_<model>.in)",
+        "nres=0": "nres = '0' is not allowed (allowed: an integer >= 1: spheres along the short side)",
+        "ratio=0": "ratio = 0 is out of range (allowed: a number > 0: sphere diameter / spacing)",
+        "check_every=1.5": "check_every = '1.5' is not allowed (allowed: an integer >= 1 (steps))",
+        "L=abc": "L = 'abc' is not a number (allowed: a number > 0)",
+        "zeta=-1": "zeta = -1 is out of range (allowed: a number >= 0)",
+        "ke_block=0": "ke_block = 0 is out of range (allowed: a number > 0)",
+    }
+    assert "ERROR" not in _checks_sh(root, PARAMS)
+    for kv, msg in cases.items():
+        k, v = kv.split("=")
+        assert f'print "ERROR: {msg}"' in _checks_sh(root, PARAMS, **{k: v}), kv
+
+
+# ----------------------------------------------------------------------------- (c) the jobs' variables
+def _legacy_jobs():
+    try:
+        src = subprocess.run(["git", "show", f"{LEGACY}:analysis/jobs.py"], cwd=ROOT, capture_output=True,
+                             text=True, check=True).stdout
+    except (subprocess.CalledProcessError, FileNotFoundError):
+        pytest.skip(f"no git history with {LEGACY} (a shallow clone)")
+    mod = types.ModuleType("analysis._jobs_legacy")
+    mod.__package__ = "analysis"
+    exec(compile(src, f"{LEGACY}:analysis/jobs.py", "exec"), mod.__dict__)
+    return mod
+
+
+def _configs():
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    yield "config.yaml", base
+    for f in sorted((ROOT / "config").rglob("*.yaml")):
+        cfg = base
+        parent = f.parent.with_suffix(".yaml")          # config/scaling/x.yaml goes on config/scaling.yaml
+        if f.parent != ROOT / "config" and parent.exists():
+            cfg = merge_configs(cfg, yaml.safe_load(parent.read_text()))
+        yield str(f.relative_to(ROOT)), merge_configs(cfg, yaml.safe_load(f.read_text()) or {})
+
+
+def test_jobs_variables_are_byte_identical_to_before_the_registry():
+    old = _legacy_jobs()
+    n = 0
+    for name, cfg in _configs():
+        for size in cfg["block_sizes"]:
+            for seed in cfg.get("seeds", [1])[:1]:
+                a, b = pack_vars(cfg, size, seed, "T"), old.pack_vars(cfg, size, seed, "T")
+                assert json.dumps(a) == json.dumps(b), (name, size)
+                for case in cfg["friction_cases"]:
+                    a = shear_vars(cfg, case, size, seed, "T", "P")
+                    b = old.shear_vars(cfg, case, size, seed, "T", "P")
+                    assert json.dumps(a) == json.dumps(b), (name, case, size)
+                    n += 1
+    assert n >= 40
+
+
+def test_the_optional_rows_are_exercised():
+    """The comparison above covers the rows the pipeline gives only sometimes (else it proves little)."""
+    seen = set()
+    for _, cfg in _configs():
+        for size in cfg["block_sizes"]:
+            seen |= set(pack_vars(cfg, size, 1, "T"))
+            for case in cfg["friction_cases"]:
+                seen |= set(shear_vars(cfg, case, size, 1, "T", "P"))
+    optional = {"zwall", "ke_block", "hist_fmin", "hist_fmax", "block_model"}
+    assert optional <= seen, optional - seen
+
+
+def test_dt_safety_is_given_only_when_it_is_not_the_decks_default():
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    assert "dt_safety" not in pack_vars(cfg, "small", 1, "T")
+    cfg["numerics"]["dt_safety"] = 0.3
+    assert pack_vars(cfg, "small", 1, "T")["dt_safety"] == "0.3"
+    assert param("dt_safety").default == "0.5"

@@ -82,7 +82,7 @@ namespace ContactModels
       kind(c->is_wall() ? Iceshear::ContactTally::PW : Iceshear::ContactTally::PP)
     {
       history_offset = hsetup->add_history_value("face_stored_energy", "0");   // previous step's
-      hsetup->add_history_value("face_moment", "0");                          // for the work
+      hsetup->add_history_value("face_moment", "1");                          // for the work (the moment on j: changes sign when the pair is listed as (j,i))
     }
 
     void registerSettings(Settings &) {}

@@ -387,6 +387,39 @@ def test_face_moment_keeps_incline_physics(liggghts_sq, tmp_path):
     assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)
 
 
+def rock_pair_books(binary: Path, run: Path, relist: int) -> tuple:
+    """tests/decks/sq_rock_pair.in: (closure, kick energy, the storage order of every segment's start)."""
+    log = run_deck(DECKS / "sq_rock_pair.in", run, {"relist": relist, "seg": 50, "t_end": 0.05}, binary=binary)
+    blocks = thermo_blocks(log)
+    cols = ["KinEng", "rke", "pe", "ce[1]", "ce[2]", "ce[5]", "ce[6]", "ce[7]", "ce[8]"]
+    total0 = sum(blocks[0][c][0] for c in cols)
+    total1 = sum(blocks[-1][c][-1] for c in cols)
+    kick = blocks[0]["KinEng"][0] + blocks[0]["rke"][0]
+    lines = (run / "order.txt").read_text().splitlines()
+    orders = [(int(lines[k + 1]), int(lines[k + 2])) for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS")]
+    return (total1 - total0) / kick, kick, orders
+
+
+def test_face_moment_history_survives_relisting(liggghts_sq, tmp_path):
+    """The face moment of the previous step (history `face_moment`, the trapezoid's first term) is the
+    moment on j; when the pair is listed the other way round (a sort of the atoms), it must change sign,
+    as the tangential spring does (newton flag 1). A rocking pair re-listed every 50 steps (100 times
+    while it rocks and settles) must keep the books of the pair listed one way. Measured: closure
+    -2.2114 % both ways, equal to 2e-13 of the kick, with flag 1; with flag 0 -2.21 % against -3.84 %.
+    Tolerance 1e-8 of the kick: re-listing reorders the force sums and the pair's arguments (round-off,
+    2e-13 measured), 1e6 times below the error of flag 0. (The -2.2 % itself is not the pair's contact:
+    in one `run` the whole closure, -1.69 %, appears in the first step, whose set-up force acts for half
+    a step while the trapezoids' previous-step slots are still zero; the 200 set-ups of 50-step segments
+    repeat it with stale slots, alike in both runs.)"""
+    c0, kick, o0 = rock_pair_books(liggghts_sq, tmp_path / "once", 0)
+    c1, kick1, o1 = rock_pair_books(liggghts_sq, tmp_path / "relisted", 1)
+    assert kick1 == kick
+    # the deck does what it says: one order throughout, or the two orders alternating
+    assert set(o0) == {(1, 2)}
+    assert set(o1) == {(1, 2), (2, 1)} and min(o1.count((1, 2)), o1.count((2, 1))) > len(o1) // 3
+    assert abs(c1 - c0) < 1e-8, (c0, c1)
+
+
 @pytest.mark.parametrize("rolling", ["off", "face"])
 def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling):
     # 12 blocks dropped in a box (pair and wall contacts), 1 s: the energy account closes either

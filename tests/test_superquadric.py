@@ -439,25 +439,38 @@ def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling
         assert ke_end > 1e-9                 # measured 6.4e-7 J: still jiggling
 
 
-@pytest.mark.parametrize("ang_deg", [0.0, 3.44e-4, 5.7e-3])
-def test_end_faces_meet_at_any_small_angle(liggghts_sq, tmp_path, ang_deg):
+MISSED = pytest.mark.xfail(strict=True, reason="LIGGGHTS' contact-point search misses end faces offset along the "
+                           "face at 1e-5 rad until the overlap reaches the offset (docs/superquadric.md, 'Missed "
+                           "contacts of offset faces'); strict: passes once the search is fixed")
+
+
+@pytest.mark.parametrize("ang_deg,yoff", [(0.0, 0.0), (3.44e-4, 0.0), (5.7e-3, 0.0), (5.7e-4, 1e-3), (5.7e-3, 3e-4),
+                                         pytest.param(5.7e-4, 3e-4, marks=MISSED),
+                                         pytest.param(-5.7e-4, 3e-4, marks=MISSED),
+                                         pytest.param(5.7e-4, 1e-4, marks=MISSED)])
+def test_end_faces_meet_at_any_small_angle(liggghts_sq, tmp_path, ang_deg, yoff):
     """Two flat end faces, one turned by theta about z, driven together at v from a gap: after contact
     the held block feels Fn = kn t delta (linear evp, no dashpot, plastic limit far), delta the depth
     of the single contact point: between the overlap at the face centres, v t - gap, and that plus the
     tilted face's reach h theta at its corner (h = 20 mm, the half-height). At 3.44e-4 deg (6e-6 rad)
-    LIGGGHTS 3.8.0 found no contact at any depth; with src_superquadric/patches/0001 it does.
+    LIGGGHTS 3.8.0 found no contact at any depth; with src_superquadric/patches/0001 it does. With the
+    moving block offset by yoff = 0.1 / 0.3 mm along the faces at 1e-5 rad (5.7e-4 deg) the pair still
+    meets with zero force until the overlap reaches yoff, then 1.1 / 3.2 kN at once: the missed contacts,
+    found late and deep, of the shape study's shears (xfail, strict, until the search is fixed; at 1 mm
+    offset, or 1e-4 rad with 0.3 mm, it is found).
     Relative slack 1e-6: a linear spring on a flat-face overlap (measured 6e-10 at theta = 0)."""
     dt, v, gap, kn, t, h = 8e-6, 0.01, 5e-4, 4.0e8, 0.0266, 0.02
     theta = math.radians(ang_deg)
-    log = run_deck(DECKS / "sq_end_faces.in", tmp_path, {"ang": ang_deg, "v": v, "gap": gap, "dt": dt},
+    log = run_deck(DECKS / "sq_end_faces.in", tmp_path, {"ang": ang_deg, "yoff": yoff, "v": v, "gap": gap, "dt": dt},
                    binary=liggghts_sq)
     th = thermo_blocks(log)[-1]
     for k in range(len(th["Step"])):
         time = th["t"][k]
         overlap = v * time - gap
         fx = -th["hold[1]"][k]
-        if overlap + h * theta <= 0:
+        reach = (h + abs(yoff)) * abs(theta)     # the turned face's corner, beyond the faces' centres
+        if overlap + reach <= 0:
             assert fx == 0.0
         else:
-            assert kn * t * overlap * (1 - 1e-6) <= fx <= kn * t * (overlap + h * theta) * (1 + 1e-6), (time, fx)
+            assert kn * t * overlap * (1 - 1e-6) <= fx <= kn * t * (overlap + reach) * (1 + 1e-6), (time, fx)
     assert th["t"][-1] * v - gap > 5e-4      # the run ends 0.9 mm deep

@@ -387,6 +387,39 @@ def test_face_moment_keeps_incline_physics(liggghts_sq, tmp_path):
     assert stored + dissipated == pytest.approx(th["wg"][-1], rel=1e-4)
 
 
+def rock_pair_books(binary: Path, run: Path, relist: int) -> tuple:
+    """tests/decks/sq_rock_pair.in: (closure, kick energy, the storage order of every segment's start)."""
+    log = run_deck(DECKS / "sq_rock_pair.in", run, {"relist": relist, "seg": 50, "t_end": 0.05}, binary=binary)
+    blocks = thermo_blocks(log)
+    cols = ["KinEng", "rke", "pe", "ce[1]", "ce[2]", "ce[5]", "ce[6]", "ce[7]", "ce[8]"]
+    total0 = sum(blocks[0][c][0] for c in cols)
+    total1 = sum(blocks[-1][c][-1] for c in cols)
+    kick = blocks[0]["KinEng"][0] + blocks[0]["rke"][0]
+    lines = (run / "order.txt").read_text().splitlines()
+    orders = [(int(lines[k + 1]), int(lines[k + 2])) for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS")]
+    return (total1 - total0) / kick, kick, orders
+
+
+def test_face_moment_history_survives_relisting(liggghts_sq, tmp_path):
+    """The face moment of the previous step (history `face_moment`, the trapezoid's first term) is the
+    moment on j; when the pair is listed the other way round (a sort of the atoms), it must change sign,
+    as the tangential spring does (newton flag 1). A rocking pair re-listed every 50 steps (100 times
+    while it rocks and settles) must keep the books of the pair listed one way. Measured: closure
+    -2.2114 % both ways, equal to 2e-13 of the kick, with flag 1; with flag 0 -2.21 % against -3.84 %.
+    Tolerance 1e-8 of the kick: re-listing reorders the force sums and the pair's arguments (round-off,
+    2e-13 measured), 1e6 times below the error of flag 0. (The -2.2 % itself is not the pair's contact:
+    in one `run` the whole closure, -1.69 %, appears in the first step, whose set-up force acts for half
+    a step while the trapezoids' previous-step slots are still zero; the 200 set-ups of 50-step segments
+    repeat it with stale slots, alike in both runs.)"""
+    c0, kick, o0 = rock_pair_books(liggghts_sq, tmp_path / "once", 0)
+    c1, kick1, o1 = rock_pair_books(liggghts_sq, tmp_path / "relisted", 1)
+    assert kick1 == kick
+    # the deck does what it says: one order throughout, or the two orders alternating
+    assert set(o0) == {(1, 2)}
+    assert set(o1) == {(1, 2), (2, 1)} and min(o1.count((1, 2)), o1.count((2, 1))) > len(o1) // 3
+    assert abs(c1 - c0) < 1e-8, (c0, c1)
+
+
 @pytest.mark.parametrize("rolling", ["off", "face"])
 def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling):
     # 12 blocks dropped in a box (pair and wall contacts), 1 s: the energy account closes either
@@ -406,25 +439,38 @@ def test_pile_energy_closes_and_settles_with_face(liggghts_sq, tmp_path, rolling
         assert ke_end > 1e-9                 # measured 6.4e-7 J: still jiggling
 
 
-@pytest.mark.parametrize("ang_deg", [0.0, 3.44e-4, 5.7e-3])
-def test_end_faces_meet_at_any_small_angle(liggghts_sq, tmp_path, ang_deg):
+MISSED = pytest.mark.xfail(strict=True, reason="LIGGGHTS' contact-point search misses end faces offset along the "
+                           "face at 1e-5 rad until the overlap reaches the offset (docs/superquadric.md, 'Missed "
+                           "contacts of offset faces'); strict: passes once the search is fixed")
+
+
+@pytest.mark.parametrize("ang_deg,yoff", [(0.0, 0.0), (3.44e-4, 0.0), (5.7e-3, 0.0), (5.7e-4, 1e-3), (5.7e-3, 3e-4),
+                                         pytest.param(5.7e-4, 3e-4, marks=MISSED),
+                                         pytest.param(-5.7e-4, 3e-4, marks=MISSED),
+                                         pytest.param(5.7e-4, 1e-4, marks=MISSED)])
+def test_end_faces_meet_at_any_small_angle(liggghts_sq, tmp_path, ang_deg, yoff):
     """Two flat end faces, one turned by theta about z, driven together at v from a gap: after contact
     the held block feels Fn = kn t delta (linear evp, no dashpot, plastic limit far), delta the depth
     of the single contact point: between the overlap at the face centres, v t - gap, and that plus the
     tilted face's reach h theta at its corner (h = 20 mm, the half-height). At 3.44e-4 deg (6e-6 rad)
-    LIGGGHTS 3.8.0 found no contact at any depth; with src_superquadric/patches/0001 it does.
+    LIGGGHTS 3.8.0 found no contact at any depth; with src_superquadric/patches/0001 it does. With the
+    moving block offset by yoff = 0.1 / 0.3 mm along the faces at 1e-5 rad (5.7e-4 deg) the pair still
+    meets with zero force until the overlap reaches yoff, then 1.1 / 3.2 kN at once: the missed contacts,
+    found late and deep, of the shape study's shears (xfail, strict, until the search is fixed; at 1 mm
+    offset, or 1e-4 rad with 0.3 mm, it is found).
     Relative slack 1e-6: a linear spring on a flat-face overlap (measured 6e-10 at theta = 0)."""
     dt, v, gap, kn, t, h = 8e-6, 0.01, 5e-4, 4.0e8, 0.0266, 0.02
     theta = math.radians(ang_deg)
-    log = run_deck(DECKS / "sq_end_faces.in", tmp_path, {"ang": ang_deg, "v": v, "gap": gap, "dt": dt},
+    log = run_deck(DECKS / "sq_end_faces.in", tmp_path, {"ang": ang_deg, "yoff": yoff, "v": v, "gap": gap, "dt": dt},
                    binary=liggghts_sq)
     th = thermo_blocks(log)[-1]
     for k in range(len(th["Step"])):
         time = th["t"][k]
         overlap = v * time - gap
         fx = -th["hold[1]"][k]
-        if overlap + h * theta <= 0:
+        reach = (h + abs(yoff)) * abs(theta)     # the turned face's corner, beyond the faces' centres
+        if overlap + reach <= 0:
             assert fx == 0.0
         else:
-            assert kn * t * overlap * (1 - 1e-6) <= fx <= kn * t * (overlap + h * theta) * (1 + 1e-6), (time, fx)
+            assert kn * t * overlap * (1 - 1e-6) <= fx <= kn * t * (overlap + reach) * (1 + 1e-6), (time, fx)
     assert th["t"][-1] * v - gap > 5e-4      # the run ends 0.9 mm deep

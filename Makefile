@@ -32,7 +32,7 @@ campaign: engine   ## the paper campaign (4 cases x 2 sizes x 2 seeds), report i
 ci-campaign: engine
 	.venv/bin/snakemake --cores $(CORES) --configfile config/ci.yaml
 
-bench: engine      ## benchmark: stock hooke/stiffness+history vs evp+rate_dependent (wall-time ratio)
+bench: engine      ## benchmark: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (loop/CPU ratios)
 	$(PY) tools/bench_contact.py
 
 clean-results:

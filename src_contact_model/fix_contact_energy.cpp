@@ -30,6 +30,7 @@
 #include "fix_contact_energy.h"
 #include "contact_tally.h"
 #include "atom.h"
+#include "neighbor.h"
 #include "comm.h"
 #include "error.h"
 #include "fix_multisphere.h"
@@ -161,19 +162,22 @@ void FixContactEnergy::init()
                    "contacts are computed on different ranks is binned as several partial interactions");
 }
 
-void FixContactEnergy::refresh_atom_pointers()
+void FixContactEnergy::refresh_atom_pointers(bool setup)
 {
-  // per-atom arrays can move when atoms are exchanged or arrays grow: fetch them every step
   tally.dt = update->dt;
   if (!pairs) return;
+  // per-atom arrays move only when atoms are exchanged or arrays grow, i.e. on re-neighbouring
+  // steps (pre_force runs after the neighbour build); extract("body") costs a loop over the
+  // atoms and an MPI_Allreduce (Atom::tag_max), so it is not fetched on the other steps
+  if (!setup && neighbor->ago != 0 && tally.tag == atom->tag) return;
   tally.tag = atom->tag;
   int l1 = 0, l2 = 0;
   tally.body = fix_ms ? static_cast<const int*>(fix_ms->extract("body", l1, l2)) : NULL;
 }
 
 // "stored now" sums are rebuilt by every force evaluation
-void FixContactEnergy::setup_pre_force(int) { tally.begin_step(); refresh_atom_pointers(); }
-void FixContactEnergy::pre_force(int) { tally.begin_step(); refresh_atom_pointers(); }
+void FixContactEnergy::setup_pre_force(int) { tally.begin_step(); refresh_atom_pointers(true); }
+void FixContactEnergy::pre_force(int) { tally.begin_step(); refresh_atom_pointers(false); }
 
 void FixContactEnergy::end_of_step()
 {

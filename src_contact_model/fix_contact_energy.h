@@ -88,7 +88,7 @@ class FixContactEnergy : public Fix {
   void reduce_scalars();
   void write_histogram();
   void write_file(const std::string &, const std::vector<double> *, int nmeas, bool pairfile);
-  void refresh_atom_pointers();
+  void refresh_atom_pointers(bool setup);
 };
 
 }

@@ -95,6 +95,7 @@ template<typename T> T *scalar(Multisphere &ms, const char *name, Error *error)
 
 FixMultispherePlanar::FixMultispherePlanar(LAMMPS *lmp, int narg, char **arg) :
   FixMultisphere(lmp, narg, arg),
+  has_stream_(false),
   nbody_checked_(-1),
   tag_max_checked_(-1)
 {
@@ -122,6 +123,8 @@ FixMultispherePlanar::FixMultispherePlanar(LAMMPS *lmp, int narg, char **arg) :
 void FixMultispherePlanar::init()
 {
   FixMultisphere::init();
+  // fixes are added or removed only between runs: look it up once per run, not every step
+  has_stream_ = modify->n_fixes_style("insert/stream") > 0;
 
   if (comm->nprocs != 1)
     error->all(FLERR,"Fix multisphere/planar runs serial only (1 MPI rank; use fix multisphere in parallel)");
@@ -221,7 +224,7 @@ void FixMultispherePlanar::initial_integrate(int vflag)
   double **v_integrate = vec3(ms,"v_integrate",error);
   const int nbody = ms.n_body();
   const int timestep = update->ntimestep;
-  const bool has_stream = modify->n_fixes_style("insert/stream") > 0;
+  const bool has_stream = has_stream_;
   const double hdtq = 0.5*dtq;
 
   for (int ib = 0; ib < nbody; ib++)
@@ -303,7 +306,7 @@ void FixMultispherePlanar::final_integrate()
   int *start_step = scalar<int>(ms,"start_step",error);
   const int nbody = ms.n_body();
   const int timestep = update->ntimestep;
-  const bool has_stream = modify->n_fixes_style("insert/stream") > 0;
+  const bool has_stream = has_stream_;
 
   for (int ib = 0; ib < nbody; ib++)
   {

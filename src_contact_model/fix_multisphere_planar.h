@@ -69,6 +69,7 @@ class FixMultispherePlanar : public FixMultisphere
   void check_planar();
   template <bool POSITIONS> void set_planar();   // set_xv (true) / set_v (false)
 
+  bool has_stream_;      // a fix insert/stream exists (bodies wait for their start step); set in init()
   int nbody_checked_;    // bodies checked for planarity (re-checked when this changes)
   int tag_max_checked_;
 };

@@ -161,7 +161,14 @@ namespace ContactModels
 
         const double kt = sidata.kt;
         const double vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
-        const double xmu = law[sidata.itype*(ntypes+1)+sidata.jtype].mu(vrel);
+        const Iceshear::FrictionLaw & fl = law[sidata.itype*(ntypes+1)+sidata.jtype];
+        // mu(v) >= mu_min: a spring force at most mu_min |Fn| sticks at any v, so mu(v) (a log10)
+        // is needed only above it. The same comparison as coulomb_step's, so the branch, the force
+        // and the books are bitwise those with mu(v).
+        double xmu = fl.mu_min;
+        if (!fl.constant &&
+            !(kt * sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]) <= fl.mu_min * fabs(sidata.Fn)))
+            xmu = fl.mu(vrel);
 
         Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, xmu, update_history);
         cs.vrel = vrel;

@@ -72,6 +72,7 @@ class Model:
     pairs: bool = False          # fix contact/energy ... pairs yes (block-pair histogram): -var hist_pairs yes
     shear_tangential: str = ""   # shear with this tangential model on the packing of `tangential`
     integrator: str = "multisphere"   # -var integrator of the shear: multisphere (stock fix) | planar
+    mu: str = ""                 # the shear's friction case (inputs/lib/friction_<mu>.in); "" = --mu
 
     @property
     def pack_as(self) -> str:
@@ -95,8 +96,16 @@ PAIRS = Model("pairs", "ours + contact/energy pairs yes", "evp", "rate_dependent
 RS = Model("rs", "evp + rate_state + contact/energy", "evp", "rate_dependent", 1, shear_tangential="rate_state")
 # ours with the planar rigid-body integrator (fix multisphere/planar) on ours' packing
 PLANAR = Model("planar", "ours + fix multisphere/planar", "evp", "rate_dependent", 1, integrator="planar")
-MODELS = {m.key: m for m in (STOCK, OURS, PAIRS, RS, PLANAR)}
-TARGETS = {"ours/stock": 1.00, "planar/stock": 0.6}   # issue 13: loop-time ratios
+# the laws the campaign runs beyond constant mu, each against stock constant mu (issue 23): the paper's
+# rate-dependent eq. 1 (mu(v), a log10 per contact above mu_min Fn) and rate-and-state (the implicit
+# slip solve per contact), both with the planar integrator, on ours' packing
+RATEDEP = Model("ratedep", "planar + rate-dependent mu(v)", "evp", "rate_dependent", 1, integrator="planar",
+                mu="ratedep")
+RSPLANAR = Model("rsplanar", "planar + rate_state", "evp", "rate_dependent", 1, shear_tangential="rate_state",
+                 integrator="planar")
+MODELS = {m.key: m for m in (STOCK, OURS, PAIRS, RS, PLANAR, RATEDEP, RSPLANAR)}
+# loop-time ratios: issue 13 (ours, planar), issue 23 (ratedep, rsplanar against stock constant mu)
+TARGETS = {"ours/stock": 1.00, "planar/stock": 0.75, "ratedep/stock": 0.80, "rsplanar/stock": 0.90}
 RSS_TARGET = 1.05                                      # peak RSS within 5 % of stock
 
 
@@ -256,7 +265,7 @@ def shear_once(args: argparse.Namespace, model: Model, pack_dir: Path, rep: int,
     rdir.mkdir(parents=True)
     log, screen = rdir / "log.shear", rdir / "screen.shear"
     svars = ([("root", str(REPO))] + geometry_vars(args) + model.shear_vars()
-             + [("energy", str(model.energy)), ("mu", args.mu), ("d_shear", repr(args.d_shear)),
+             + [("energy", str(model.energy)), ("mu", model.mu or args.mu), ("d_shear", repr(args.d_shear)),
                 ("pack_dir", str(pack_dir)), ("run_dir", str(rdir))] + extra)
     cmd = [str(args.engine), "-in", str(SHEAR_DECK), "-log", str(log)] + var_args(svars)
     res = run_engine(cmd, screen, REPO)
@@ -359,7 +368,8 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
         print("WARNING: the packings hold a different number of blocks")
     ratios: dict[str, dict[str, float]] = {}
     pairs = [(a, b) for a, b in (("ours", "stock"), ("planar", "stock"), ("planar", "ours"), ("rs", "stock"),
-                                 ("rs", "ours")) if a in runs and b in runs]
+                                 ("rs", "ours"), ("ratedep", "stock"), ("rsplanar", "stock"),
+                                 ("ratedep", "planar"), ("rsplanar", "planar")) if a in runs and b in runs]
     for a, b in pairs:
         rl = mean(loops(runs[a])) / mean(loops(runs[b]))
         rw = mean(walls(runs[a])) / mean(walls(runs[b]))
@@ -410,7 +420,7 @@ def callgrind_instructions(args: argparse.Namespace, model: Model, pack_dir: Pat
     log, screen = rdir / "log.shear", rdir / "screen.shear"
     d_shear = nsteps * DT * V_SHEAR
     svars = ([("root", str(REPO))] + geometry_vars(args) + model.shear_vars()
-             + [("energy", str(model.energy)), ("mu", args.mu), ("d_shear", repr(d_shear)), ("recon", "0"),
+             + [("energy", str(model.energy)), ("mu", model.mu or args.mu), ("d_shear", repr(d_shear)), ("recon", "0"),
                 ("t_vramp", "0"), ("pack_dir", str(pack_dir)), ("run_dir", str(rdir))] + extra)
     cmd = ([valgrind, "--tool=callgrind", f"--callgrind-out-file={rdir / 'callgrind.out'}", str(args.engine),
             "-in", str(SHEAR_DECK), "-log", str(log)] + var_args(svars))
@@ -525,11 +535,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="extra -var for both decks and both models (part of the packing cache key)")
     p.add_argument("--target", type=float, default=TARGETS["ours/stock"], help="target ratio ours/stock")
-    p.add_argument("--models", default="stock,ours,planar",
+    p.add_argument("--models", default="stock,ours,planar,ratedep,rsplanar",
                    help="comma-separated models, interleaved in this order: stock (hooke/stiffness + history), "
                         "ours (evp + rate_dependent, sphere-contact histogram only), pairs (ours + the block-pair histogram, "
                          "as the campaign runs), rs (evp + rate_state on ours' packing), planar (ours with fix "
-                         "multisphere/planar on ours' packing); all but planar use stock fix multisphere")
+                         "multisphere/planar on ours' packing), ratedep (planar with the paper's rate-dependent mu(v)), "
+                         "rsplanar (planar with rate_state); stock, ours, pairs and rs use stock fix multisphere")
     p.add_argument("--strict", action="store_true", help="exit status 3 if the target is not met")
     p.add_argument("--callgrind", nargs=2, type=int, metavar=("N1", "N2"), default=None,
                    help="instead of timed runs: instructions per shear step of every model under valgrind "

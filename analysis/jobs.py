@@ -162,15 +162,21 @@ def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     return v
 
 
-def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str) -> dict:
-    """Variables of inputs/shear.in (its header lists them); run_dir is added by run_deck."""
+def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str,
+               dt: float | None = None) -> dict:
+    """Variables of inputs/shear.in (its header lists them); run_dir is added by run_deck.
+
+    ``dt`` [s]: a time step of the shear alone (re-consolidation and shear; the packing keeps the one it
+    was made with, shear.in does not compare them), e.g. the dt-convergence study's factor x the size's
+    step; None = the size's step (:func:`analysis.config.size_dt`), the campaign's."""
     from .config import case_params, fig5_window, schema_default, size_dt
 
     p = case_params(config, case)
     n = config["numerics"]
     ld = config["loading"]
-    dt = size_dt(config, size)
+    dt = size_dt(config, size) if dt is None else float(dt)
     v = common_vars(config, size, seed, tdir)
+    v["dt"] = _g(dt)
     v |= {
         "pack_dir": pack_dir,
         "mu": "custom",          # generic: any case is given by its four numbers (inputs/lib/friction_custom.in)

@@ -14,13 +14,7 @@ rule run_tables:
         py=PY,
         rundir=lambda wc, input: str(Path(input.shear).parent),
         outdir=lambda wc, output: str(Path(output.metrics).parent),
-        cfg=lambda wc: json.dumps({"analysis": config["analysis"], "gravity": config["material"]["gravity"],
-                                   "dt": config["block_sizes"][wc.size]["dt"],
-                                   "thickness": block_geometry(config, wc.size)["t"],
-                                   "block": config["block_sizes"][wc.size],
-                                   # a window edge matches a histogram snapshot within half a histogram interval
-                                   "snapshot_tolerance": 0.5 * config["numerics"]["histogram_interval"]
-                                   * config["loading"]["shear_velocity"]}),
+        cfg=lambda wc: json.dumps(run_tables_config(wc.size)),
         tdir=lambda wc, input: str(Path(input.tin).parent),
         pack_dir=lambda wc, input: str(Path(input.pack).parent),
     log:

@@ -14,7 +14,8 @@ from pathlib import Path
 from snakemake.utils import validate
 
 from analysis.config import (ConfigError, block_blockiness, block_geometry, block_layout, block_model,
-                             block_orientations, check_config, engine_binary, resolve_auto_dt, specimen_selection)
+                             block_orientations, check_config, engine_binary, resolve_auto_dt, size_dt,
+                             specimen_selection)
 from analysis.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -65,3 +66,15 @@ def specimen_runs(wc):
     if case not in CASES or seed not in SEEDS:
         return []
     return [f"{RES}/shear/{s}/seed{seed}/{case}/complete.json" for s in SIZES]
+
+
+def run_tables_config(size, dt=None):
+    """The run-tables job's config of a block size: analysis, gravity, the shear's time step (``dt`` [s],
+    default the size's: the dump steps become times with it), thickness, block, snapshot tolerance."""
+    return {"analysis": config["analysis"], "gravity": config["material"]["gravity"],
+            "dt": config["block_sizes"][size]["dt"] if dt is None else dt,
+            "thickness": block_geometry(config, size)["t"],
+            "block": config["block_sizes"][size],
+            # a window edge matches a histogram snapshot within half a histogram interval
+            "snapshot_tolerance": 0.5 * config["numerics"]["histogram_interval"]
+            * config["loading"]["shear_velocity"]}

@@ -16,6 +16,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/engine.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/dt_convergence.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -23,6 +24,6 @@ report: "workflow/report/workflow.rst"
 
 rule all:
     input:
-        f"{RES}/report/report.md",
-        f"{RES}/report/report.html",
-        f"{RES}/metrics/findings.json",
+        # a study's configuration (config/studies/, key `study`) makes the study's report instead
+        rules.dt_convergence.input if config.get("study") == "dt_convergence" else
+        [f"{RES}/report/report.md", f"{RES}/report/report.html", f"{RES}/metrics/findings.json"],

@@ -167,6 +167,22 @@ def cmd_report(a) -> int:
     return 0
 
 
+def cmd_dt_convergence(a) -> int:
+    """The time-step convergence study's report from the runs table of each factor (same order)."""
+    from . import dt_convergence as D
+    from .io import read_table
+
+    cfg = _cfg(a.config)
+    factors = [float(f) for f in a.factors]
+    if len(a.runs) != len(factors):
+        raise SystemExit(f"iceshear dt-convergence: {len(a.runs)} --runs for {len(factors)} --factors")
+    runs = {D.factor_label(f): read_table(r) for f, r in zip(factors, a.runs)}
+    result = D.study(runs, factors, cfg)
+    cost = D.benchmark_cost(a.bench) if a.bench else None
+    D.write_report(result, cfg, json.loads(a.stamp), cost, a.md, a.html, a.json)
+    return 0
+
+
 def cmd_diagnostics_summary(a) -> int:
     from .diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
 
@@ -250,6 +266,16 @@ def main(argv=None) -> int:
     for k in ("config", "metrics", "runs", "figdir", "md", "html"):
         s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_report)
+
+    s = sub.add_parser("dt-convergence", help="the time-step convergence study's report (results/dt_convergence/report.md)")
+    s.add_argument("--config", required=True)
+    s.add_argument("--factors", nargs="+", required=True, help="time-step factors, the first the campaign's (1)")
+    s.add_argument("--runs", nargs="+", required=True, help="tables/runs.csv of each factor, in --factors order")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html", "json"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_dt_convergence)
 
     s = sub.add_parser("diagnostics-summary", help="the diagnostics variants side by side (results/diagnostics/summary.md)")
     s.add_argument("--root", default="results/diagnostics", help="folder holding one output root per variant")

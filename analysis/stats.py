@@ -95,3 +95,22 @@ def confident_verdict(ok: bool | None, n_seeds: int, min_seeds: int, level: floa
     if n_seeds < min_seeds:
         return f"too few seeds ({n_seeds} < {min_seeds}) for a verdict at {level * 100:g} %"
     return f"holds at {level * 100:g} %" if ok else f"not shown at {level * 100:g} %"
+
+
+# ----------------------------------------------------------------------------- combining statistics
+def on_prefix(statistic: Statistic, prefix: str) -> Statistic:
+    """``statistic`` of the samples whose keys start with ``prefix`` (the prefix removed): one sample
+    mapping can then hold several sets of the same cases, e.g. ``"dt1|ratedep"`` and ``"dt0.5|ratedep"``,
+    paired by seed."""
+    return lambda s: statistic({k[len(prefix):]: v for k, v in s.items() if k.startswith(prefix)})
+
+
+def difference(first: Statistic, second: Statistic) -> Statistic:
+    """second - first, per resample (e.g. a metric at dt/2 minus the same metric at dt on the same seeds)."""
+    return lambda s: np.asarray(second(s), dtype=float) - np.asarray(first(s), dtype=float)
+
+
+def per_seed(samples: Mapping[str, np.ndarray], statistic: Statistic) -> np.ndarray:
+    """The statistic of each seed alone (a "resample" of one seed per row): the seed-to-seed values
+    whose spread is the seed scatter."""
+    return np.asarray(statistic({k: np.asarray(v, dtype=float)[:, None] for k, v in samples.items()}), dtype=float)

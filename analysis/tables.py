@@ -583,7 +583,7 @@ def findings(runs: pd.DataFrame, config: dict) -> dict:
     return out
 
 
-def _per_seed(runs: pd.DataFrame, metric: str, cases: list[str], fill: float | None = None) -> dict[str, np.ndarray]:
+def per_seed_samples(runs: pd.DataFrame, metric: str, cases: list[str], fill: float | None = None) -> dict[str, np.ndarray]:
     """case -> metric per seed, seeds that ran every one of ``cases`` only (paired)."""
     if metric not in runs.columns:
         return {}
@@ -615,7 +615,7 @@ def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
         boot = lambda s, stat: S.bootstrap_interval(s, stat, nres, level, rng) if s else None  # noqa: E731
         res: dict = {"size": size, "level": level, "min_seeds": min_seeds, "metrics": {}, "verdicts": {}}
         m = res["metrics"]
-        fs = _per_seed(g, force, [ref, *sp["compared"]])
+        fs = per_seed_samples(g, force, [ref, *sp["compared"]])
         fr = {c: boot(fs, S.ratio_of_means(ref, c)) for c in sp["compared"]}
         for c, iv in fr.items():
             m[f"force_ratio {ref}/{c}"] = iv.as_dict() if iv else None
@@ -624,14 +624,14 @@ def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
         ok1 = None if not fs else bool(fr[comp].within(1 - tol, 1 + tol) and
                                        all(fr[c].within(-np.inf, sp["well_below_ratio"]) for c in below))
         res["verdicts"]["finding1"] = S.confident_verdict(ok1, n, min_seeds, level)
-        ss = _per_seed(g, "sawtooth_index", [ref, b2])
+        ss = per_seed_samples(g, "sawtooth_index", [ref, b2])
         iv = boot(ss, S.ratio_of_means(ref, b2))
         m[f"sawtooth_ratio {ref}/{b2}"] = iv.as_dict() if iv else None
         res["verdicts"]["finding2"] = S.confident_verdict(
             None if iv is None else bool(np.isfinite(iv.lo) and iv.lo > 1.0), iv.n_seeds if iv else 0, min_seeds, level)
-        lobe = _per_seed(g, "f3_lobe_ratio", [ref, b3, sim3], fill=0.0)
-        sad = _per_seed(g, "f3_saddle_ratio", [ref, b3, sim3], fill=1.0)
-        sep = _per_seed(g, "f3_separation", [ref, b3, sim3], fill=0.0)
+        lobe = per_seed_samples(g, "f3_lobe_ratio", [ref, b3, sim3], fill=0.0)
+        sad = per_seed_samples(g, "f3_saddle_ratio", [ref, b3, sim3], fill=1.0)
+        sep = per_seed_samples(g, "f3_separation", [ref, b3, sim3], fill=0.0)
         ivs = {}
         for name, s in (("lobe_ratio", lobe), ("saddle_ratio", sad), ("separation", sep)):
             for c in (ref, b3, sim3):
@@ -647,7 +647,7 @@ def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
             ok3 = bool(r_ok and b_no)
         res["verdicts"]["finding3"] = S.confident_verdict(ok3, ivs[("lobe_ratio", ref)].n_seeds if ivs.get(("lobe_ratio", ref)) else 0,
                                                           min_seeds, level)
-        sh = _per_seed(g, "f3_share_below_low_speed", [ref, b3, sim3])
+        sh = per_seed_samples(g, "f3_share_below_low_speed", [ref, b3, sim3])
         for c in (ref, b3, sim3):
             iv = boot(sh, S.mean_of(c))
             m[f"share_below_low_speed {c}"] = iv.as_dict() if iv else None

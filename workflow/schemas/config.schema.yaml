@@ -276,6 +276,23 @@ properties:
       speed_factor: {$ref: "#/definitions/positive"}
       load_rule: {type: string, enum: [constant, lithostatic]}
     additionalProperties: false
+  study:
+    type: string
+    enum: [dt_convergence]
+    description: "the study a configuration runs (config/studies/): `snakemake` without a target then makes its report ({results}/report.md) instead of the campaign's"
+  dt_convergence:
+    # the time-step convergence study (config/studies/dt_convergence.yaml, workflow/rules/dt_convergence.smk):
+    # every packing of `sizes` x `seeds` sheared with every case of `cases` at each factor x block_sizes.<size>.dt
+    type: object
+    properties:
+      factors:
+        type: array
+        items: {$ref: "#/definitions/positive"}
+        minItems: 2
+        uniqueItems: true
+        default: [1.0, 0.5]
+        description: "shear time steps as factors of the size's dt; the first is the campaign's (1), the others are compared with it"
+    additionalProperties: false
   results:
     type: string
     default: results

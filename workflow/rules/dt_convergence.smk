@@ -1,0 +1,110 @@
+# The time-step convergence study (issue 21, 1b): every packing of sizes x seeds sheared with every case at
+# each factor of dt_convergence.factors x block_sizes.<size>.dt (the shear's own dt; the packing keeps its
+# step), then the findings' metrics side by side with their seed scatter -> {RES}/report.md.
+#
+#   .venv/bin/snakemake --cores 2 --configfile config/studies/dt_convergence.yaml dt_convergence
+#
+# The shear, run-tables and aggregate jobs are the campaign's rules (`use rule`) with the factor in their
+# paths ({RES}/dtx<factor>/...) and the shear dt in their variables; the campaign's own jobs are untouched.
+import hashlib
+import shlex
+import subprocess
+
+DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
+DTX = "{RES}/dtx{{dtf}}".format(RES=RES)
+
+
+def dtf_label(f: float) -> str:
+    return f"{f:g}"
+
+
+def dt_shear(wc) -> float:
+    """The shear time step of a study job: its factor x the size's dt."""
+    return float(wc.dtf) * size_dt(config, wc.size)
+
+
+def git_commit() -> str:
+    """HEAD of the work tree, '+dirty' if tracked files differ from it (the report's stamp)."""
+    def git(*a):
+        return subprocess.run(["git", *a], capture_output=True, text=True, cwd=workflow.basedir).stdout.strip()
+    head = git("rev-parse", "HEAD") or "unknown"
+    return head + ("+dirty" if git("status", "--porcelain", "--untracked-files=no") else "")
+
+
+CONFIG_HASH = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()[:16]
+COMMAND = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
+
+
+wildcard_constraints:
+    dtf=_alt([dtf_label(f) for f in DT_FACTORS]),
+
+
+use rule shear as shear_dt with:
+    output:
+        f"{DTX}/shear/{RUN}/complete.json",
+    params:
+        vars=lambda wc, input: json.dumps(shear_vars(config, wc.case, wc.size, int(wc.seed), str(Path(input.tin).parent),
+                                                     str(Path(input.pack).parent), dt=dt_shear(wc))),
+    log:
+        f"{DTX}/logs/shear/{RUN}.log",
+    benchmark:
+        f"{DTX}/benchmarks/shear/{RUN}.tsv"
+
+
+use rule run_tables as run_tables_dt with:
+    input:
+        shear=f"{DTX}/shear/{RUN}/complete.json",
+        tin=f"{RES}/templates/{{size}}/templates.in",
+        pack=f"{RES}/pack/{{size}}/seed{{seed}}/complete.json",
+    output:
+        metrics=f"{DTX}/tables/runs/{RUN}/run_metrics.json",
+        force=f"{DTX}/tables/runs/{RUN}/force.csv",
+        budget=f"{DTX}/tables/runs/{RUN}/budget.csv",
+    params:
+        cfg=lambda wc: json.dumps(run_tables_config(wc.size, dt=dt_shear(wc))),
+    log:
+        f"{DTX}/logs/tables/{RUN}.log",
+
+
+use rule aggregate as aggregate_dt with:
+    input:
+        lambda wc: [f"{RES}/dtx{wc.dtf}/tables/runs/{r['size']}/seed{r['seed']}/{r['case']}/run_metrics.json"
+                    for r in runs()],
+    output:
+        force=f"{DTX}/tables/force.parquet",
+        hist=f"{DTX}/tables/histogram.parquet",
+        budget=f"{DTX}/tables/budget.csv",
+        runs=f"{DTX}/tables/runs.csv",
+    log:
+        f"{DTX}/logs/aggregate.log",
+
+
+rule dt_convergence_report:
+    input:
+        runs=[f"{RES}/dtx{dtf_label(f)}/tables/runs.csv" for f in DT_FACTORS],
+        bench=[f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
+              + [f"{RES}/dtx{dtf_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
+                 for f in DT_FACTORS for r in runs()],
+    output:
+        md=f"{RES}/report.md",
+        html=report(f"{RES}/report.html", caption="../report/dt_convergence.rst", category="dt convergence"),
+        json=f"{RES}/dt_convergence.json",
+    params:
+        py=PY,
+        cfg=json.dumps(config),
+        factors=" ".join(dtf_label(f) for f in DT_FACTORS),
+        stamp=lambda wc: json.dumps({"commit": git_commit(), "config_hash": CONFIG_HASH, "command": COMMAND}),
+    log:
+        f"{RES}/logs/dt_convergence_report.log",
+    resources:
+        runtime=res("report", "runtime"),
+        mem_mb=res("report", "mem_mb"),
+    shell:
+        "{params.py} -m analysis.cli dt-convergence --config {params.cfg:q} --factors {params.factors} "
+        "--runs {input.runs} --bench {input.bench} --stamp {params.stamp:q} "
+        "--md {output.md} --html {output.html} --json {output.json} > {log} 2>&1"
+
+
+rule dt_convergence:
+    input:
+        rules.dt_convergence_report.output,

@@ -197,6 +197,10 @@ def _verdict_cell(cmp: dict | None) -> str:
     return {True: "within", False: "**beyond**", None: "cannot be tested"}[cmp["within_scatter"]]
 
 
+def _percent(x) -> str:
+    return f"{_fmt(x * 100, 2)} %" if np.isfinite(x) else "n/a"
+
+
 def _stamp_lines(stamp: dict) -> list[str]:
     return [f"- commit: `{stamp.get('commit', 'unknown')}`", f"- config hash: `{stamp.get('config_hash', 'unknown')}`",
             f"- command: `{stamp.get('command', 'unknown')}`", ""]
@@ -212,10 +216,14 @@ def cost_lines(cost: pd.DataFrame, labels: list[str]) -> list[str]:
     kinds += [(f"shear, dt × {lab}", cost[cost["path"].str.contains(f"/dtx{lab}/benchmarks/shear/", regex=False)])
               for lab in labels]
     rows = [[k, len(c), _fmt(c["cpu_s"].mean()), f"{_fmt(c['cpu_s'].min())}–{_fmt(c['cpu_s'].max())}",
-             _fmt(c["wall_s"].mean()), _fmt(c["cpu_s"].sum())] for k, c in kinds if len(c)]
-    rows.append(["all", len(cost), "", "", "", _fmt(cost["cpu_s"].sum())])
-    return (["## Cost (Snakemake benchmark files of this run)", ""]
-            + _table(["job", "n", "CPU s, mean", "CPU s, range", "wall s, mean", "CPU s, total"], rows))
+             _fmt(c["wall_s"].mean()), _fmt(c["cpu_s"].sum()), _fmt(c["wall_s"].sum())] for k, c in kinds if len(c)]
+    rows.append(["all", len(cost), "", "", "", _fmt(cost["cpu_s"].sum()), _fmt(cost["wall_s"].sum())])
+    return (["## Cost (Snakemake benchmark files of this run)", "",
+             "CPU s = the benchmark's `cpu_time`: Snakemake samples the job's processes every 0.5 s for its "
+             "first 15 s, then every 30 s, so the CPU after the last sample is missing — exact for short jobs, a "
+             "lower bound for long ones. Wall s = the job's wall time (exact; includes waiting for a core on a "
+             "shared machine).", ""]
+            + _table(["job", "n", "CPU s, mean", "CPU s, range", "wall s, mean", "CPU s, total", "wall s, total"], rows))
 
 
 def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame | None = None) -> str:
@@ -255,7 +263,7 @@ def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame |
                 for lab in others:
                     c = m["comparisons"].get(lab)
                     row += ([f"{_fmt(c['difference'])} [{_fmt(c['lo'])}, {_fmt(c['hi'])}]",
-                             _fmt(c["relative"] * 100, 2) + " %", _fmt(c["pooled_scatter"], 2), _verdict_cell(c)]
+                             _percent(c["relative"]), _fmt(c["pooled_scatter"], 2), _verdict_cell(c)]
                             if c else ["n/a"] * 4)
                 rows.append(row)
             head = ["metric", *[f"dt × {lab} ({_fmt(dts[lab])} s)" for lab in labels]]

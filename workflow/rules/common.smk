@@ -6,8 +6,11 @@
 # exact pins, + pyproject.toml) and our engine build (engine/build.sh); tools/setup.sh makes both on a
 # Debian machine. A conda environment would be a second, untested description of the same software
 # (conda channels are not reachable from the machines this is developed and tested on).
+import hashlib
 import json
 import re
+import shlex
+import subprocess
 import sys
 from pathlib import Path
 
@@ -16,6 +19,7 @@ from snakemake.utils import validate
 from analysis.config import (ConfigError, block_blockiness, block_geometry, block_layout, block_model,
                              block_orientations, check_config, engine_binary, resolve_auto_dt, size_dt,
                              specimen_selection)
+from analysis.dt_convergence import factor_label
 from analysis.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -78,3 +82,33 @@ def run_tables_config(size, dt=None):
             # a window edge matches a histogram snapshot within half a histogram interval
             "snapshot_tolerance": 0.5 * config["numerics"]["histogram_interval"]
             * config["loading"]["shear_velocity"]}
+
+
+# ---- the time-step convergence study (workflow/rules/dt_convergence.smk) -------------------------------
+DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
+DTX = f"{RES}/dtx{{dtf}}"     # a study job's folder: the factor as factor_label spells it
+
+
+def dt_shear(wc) -> float:
+    """The shear time step of a study job: its factor x the size's dt."""
+    return float(wc.dtf) * size_dt(config, wc.size)
+
+
+def git_commit() -> str:
+    """HEAD of the work tree, '-dirty' (as git describe) if tracked files differ from it (the report's stamp)."""
+    def git(*a):
+        return subprocess.run(["git", *a], capture_output=True, text=True, cwd=workflow.basedir).stdout.strip()
+    dirty = "-dirty" if git("status", "--porcelain", "--untracked-files=no") else ""
+    return f"{git('rev-parse', 'HEAD') or 'unknown'}{dirty}"
+
+
+CONFIG_HASH = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()[:16]
+COMMAND = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
+
+
+def dt_study_benchmarks():
+    """The benchmark files of the study's packings and shears (the report's cost table)."""
+    packs = [f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
+    shears = [f"{RES}/dtx{factor_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
+              for f in DT_FACTORS for r in runs()]
+    return [*packs, *shears]

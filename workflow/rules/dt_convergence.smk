@@ -2,41 +2,13 @@
 # each factor of dt_convergence.factors x block_sizes.<size>.dt (the shear's own dt; the packing keeps its
 # step), then the findings' metrics side by side with their seed scatter -> {RES}/report.md.
 #
-#   .venv/bin/snakemake --cores 2 --configfile config/studies/dt_convergence.yaml dt_convergence
+#   .venv/bin/snakemake --cores 2 --configfile config/studies/dt_convergence.yaml
+#   (its `study` key makes rule all this report; or name the target rule dt_convergence before --configfile)
 #
 # The shear, run-tables and aggregate jobs are the campaign's rules (`use rule`) with the factor in their
 # paths ({RES}/dtx<factor>/...) and the shear dt in their variables; the campaign's own jobs are untouched.
-import hashlib
-import shlex
-import subprocess
-
-DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
-DTX = "{RES}/dtx{{dtf}}".format(RES=RES)
-
-
-def dtf_label(f: float) -> str:
-    return f"{f:g}"
-
-
-def dt_shear(wc) -> float:
-    """The shear time step of a study job: its factor x the size's dt."""
-    return float(wc.dtf) * size_dt(config, wc.size)
-
-
-def git_commit() -> str:
-    """HEAD of the work tree, '+dirty' if tracked files differ from it (the report's stamp)."""
-    def git(*a):
-        return subprocess.run(["git", *a], capture_output=True, text=True, cwd=workflow.basedir).stdout.strip()
-    head = git("rev-parse", "HEAD") or "unknown"
-    return head + ("+dirty" if git("status", "--porcelain", "--untracked-files=no") else "")
-
-
-CONFIG_HASH = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()[:16]
-COMMAND = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
-
-
 wildcard_constraints:
-    dtf=_alt([dtf_label(f) for f in DT_FACTORS]),
+    dtf=_alt([factor_label(f) for f in DT_FACTORS]),
 
 
 use rule shear as shear_dt with:
@@ -81,10 +53,8 @@ use rule aggregate as aggregate_dt with:
 
 rule dt_convergence_report:
     input:
-        runs=[f"{RES}/dtx{dtf_label(f)}/tables/runs.csv" for f in DT_FACTORS],
-        bench=[f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
-              + [f"{RES}/dtx{dtf_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
-                 for f in DT_FACTORS for r in runs()],
+        runs=[f"{RES}/dtx{factor_label(f)}/tables/runs.csv" for f in DT_FACTORS],
+        bench=dt_study_benchmarks(),
     output:
         md=f"{RES}/report.md",
         html=report(f"{RES}/report.html", caption="../report/dt_convergence.rst", category="dt convergence"),
@@ -92,7 +62,7 @@ rule dt_convergence_report:
     params:
         py=PY,
         cfg=json.dumps(config),
-        factors=" ".join(dtf_label(f) for f in DT_FACTORS),
+        factors=" ".join(factor_label(f) for f in DT_FACTORS),
         stamp=lambda wc: json.dumps({"commit": git_commit(), "config_hash": CONFIG_HASH, "command": COMMAND}),
     log:
         f"{RES}/logs/dt_convergence_report.log",

@@ -89,11 +89,17 @@ def level_summary(samples: dict, statistic, nres: int, level: float, rng) -> dic
     return {"point": iv.point, "scatter": sd, "per_seed": vals.tolist(), "n_seeds": n, "lo": iv.lo, "hi": iv.hi}
 
 
+def pooled_scatter(s1: float, s2: float) -> float:
+    """The seed scatter of two steps together, sqrt((s1^2 + s2^2) / 2) (NaN if either is not finite)."""
+    return math.sqrt(0.5 * (s1 * s1 + s2 * s2)) if np.isfinite(s1) and np.isfinite(s2) else float("nan")
+
+
 def within_scatter(diff: float, s1: float, s2: float) -> bool | None:
-    """|diff| <= the pooled seed scatter sqrt((s1^2 + s2^2) / 2); None if any is not finite."""
-    if not all(np.isfinite(x) for x in (diff, s1, s2)):
+    """|diff| <= the pooled seed scatter (:func:`pooled_scatter`); None if any is not finite."""
+    pooled = pooled_scatter(s1, s2)
+    if not (np.isfinite(diff) and np.isfinite(pooled)):
         return None
-    return bool(abs(diff) <= math.sqrt(0.5 * (s1 * s1 + s2 * s2)))
+    return bool(abs(diff) <= pooled)
 
 
 def compare_metric(runs: pd.DataFrame, metric: dict, labels: list[str], bootstrap: dict) -> dict:
@@ -114,9 +120,8 @@ def compare_metric(runs: pd.DataFrame, metric: dict, labels: list[str], bootstra
     for lab in labels[1:]:
         d = S.bootstrap_interval(samples, S.difference(stat[base], stat[lab]), nres, level, rng)
         a, b = out["levels"][base], out["levels"][lab]
-        pooled = (math.sqrt(0.5 * (a["scatter"] ** 2 + b["scatter"] ** 2))
-                  if np.isfinite(a["scatter"]) and np.isfinite(b["scatter"]) else float("nan"))
-        out["comparisons"][lab] = {"difference": d.point, "lo": d.lo, "hi": d.hi, "pooled_scatter": pooled,
+        out["comparisons"][lab] = {"difference": d.point, "lo": d.lo, "hi": d.hi,
+                                   "pooled_scatter": pooled_scatter(a["scatter"], b["scatter"]),
                                    "relative": d.point / a["point"] if a["point"] else float("nan"),
                                    "within_scatter": within_scatter(d.point, a["scatter"], b["scatter"]),
                                    "interval_contains_zero": (bool(d.lo <= 0 <= d.hi)

@@ -259,7 +259,11 @@ def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame |
             n = t["within"] + len(t["beyond"]) + len(t["untestable"])
             L += [f"**Verdict, dt × {lab} against dt × {base}:** {t['within']} of {n} metrics within the seed "
                   "scatter" + (f"; beyond it: {', '.join(t['beyond'])}" if t["beyond"] else "")
-                  + (f"; cannot be tested: {', '.join(t['untestable'])}" if t["untestable"] else "") + ".", ""]
+                  + (f"; cannot be tested: {', '.join(t['untestable'])}" if t["untestable"] else "") + ".", "",
+                  (f"So at dt = {_fmt(dts[base])} s the findings' metrics of {size} blocks are independent of the time "
+                   f"step to within their seed scatter (dt × {lab} moves none of them by more)." if not t["beyond"] else
+                   f"So at dt = {_fmt(dts[base])} s the metrics above marked **beyond** depend on the time step by more "
+                   f"than the seed-to-seed spread: halving it moves them further than another specimen does."), ""]
         groups = list(dict.fromkeys(m["group"] for m in r["metrics"]))
         for grp in groups:
             rows = []

@@ -53,7 +53,11 @@ block_sizes:
     resolution: 2            # [-]
     ratio: 2                 # [-]
     orientations: 12         # [-]
-    dt: 8.0e-6               # [s] (stable dt <= 1e-5 s measured for large blocks; the check accepts <= 1.38e-5 s)
+    dt: 4.0e-6               # [s] (stable dt <= 1e-5 s measured for large blocks; the check accepts <= 1.38e-5 s).
+                             #     Halved from 8e-6 s (issue 21 1b): the dt-convergence study (results/dt_convergence/
+                             #     report.md, commit 89be803) found mu0.1's mean force, sawtooth index and the ratios
+                             #     against mu0.1 moved beyond their seed scatter from 8e-6 to 4e-6 s; from 4e-6 to
+                             #     2e-6 s (mu0.1, the same 3 packings) none of them did.
 
 # --- what runs: the campaign is cases x sizes x seeds (names must be defined above) ---
 cases: [mu0.1, mu0.4, mu0.7, ratedep, ratestate]

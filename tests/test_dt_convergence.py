@@ -79,7 +79,8 @@ def test_study_finds_a_shift_beyond_the_scatter_and_none_elsewhere():
     cfg = study_config()
     runs = synthetic_runs({"mu0.4": 0.5})                # +50 % force at dt/2 for mu0.4 only
     res = D.study(runs, [1.0, 0.5], cfg)["sizes"]["large"]
-    assert res["dt"] == {"1": pytest.approx(8e-6), "0.5": pytest.approx(4e-6)}
+    dt = cfg["block_sizes"]["large"]["dt"]
+    assert res["dt"] == {"1": pytest.approx(dt), "0.5": pytest.approx(dt / 2)}
     m = _metric(res, "mean shear force [N/m], mu0.4")
     f1, f2 = (runs[k].query("case == 'mu0.4'")["mean_shear_force_per_m"].to_numpy() for k in ("1", "0.5"))
     assert m["levels"]["1"]["point"] == pytest.approx(f1.mean())
@@ -132,9 +133,10 @@ def test_shear_dt_only_changes_dt_and_the_histogram_steps():
     cfg = study_config()
     a = shear_vars(cfg, "ratedep", "large", 1, "t", "p")
     assert a == shear_vars(cfg, "ratedep", "large", 1, "t", "p", dt=None)
-    b = shear_vars(cfg, "ratedep", "large", 1, "t", "p", dt=4e-6)
+    dt = cfg["block_sizes"]["large"]["dt"]
+    b = shear_vars(cfg, "ratedep", "large", 1, "t", "p", dt=dt / 2)
     assert {k for k in a if a[k] != b[k]} == {"dt", "hist_every"}
-    assert (float(a["dt"]), float(b["dt"])) == (8e-6, 4e-6) and b["hist_every"] == 2 * a["hist_every"]
+    assert (float(a["dt"]), float(b["dt"])) == (dt, dt / 2) and b["hist_every"] == 2 * a["hist_every"]
 
 
 # ----------------------------------------------------------------------------- the DAG

@@ -44,7 +44,7 @@ def test_dt_auto_is_the_fraction_of_dt_c_and_gives_the_campaign_step():
     b = base()
     auto = merge_configs(b, {"block_sizes": {"large": {"dt": "auto"}}})
     st = stable_dt(auto, "large")
-    # docs/pipeline.md's table: large blocks dt_c = 2.759e-5 s; 0.29 x dt_c = 8.0e-6 s, the campaign's
+    # docs/pipeline.md's table: large blocks dt_c = 2.759e-5 s; 0.29 x dt_c = 8.0e-6 s, the campaign's former
     # hand-written large-block step, to the 4 digits the table gives
     assert st["dt_c"] == pytest.approx(2.759e-5, rel=2e-4)
     assert size_dt(auto, "large") == pytest.approx(0.29 * st["dt_c"], rel=1e-15)
@@ -52,7 +52,7 @@ def test_dt_auto_is_the_fraction_of_dt_c_and_gives_the_campaign_step():
     resolved = resolve_auto_dt(auto)
     assert resolved["block_sizes"]["large"]["dt"] == size_dt(auto, "large")
     assert auto["block_sizes"]["large"]["dt"] == "auto"          # the input is not changed
-    assert size_dt(b, "large") == 8.0e-6                        # a number stays the number
+    assert size_dt(b, "large") == float(b["block_sizes"]["large"]["dt"])   # a number stays the number
 
 
 def test_dt_auto_fraction_above_the_safety_bound_is_refused():

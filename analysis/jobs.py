@@ -123,8 +123,13 @@ def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     return deck_vars("pack", Ctx(config, size, seed, tdir))
 
 
-def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str) -> dict:
-    """Variables of inputs/shear.in (analysis/params.py); run_dir is added by run_deck."""
+def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str,
+               dt: float | None = None) -> dict:
+    """Variables of inputs/shear.in (analysis/params.py); run_dir is added by run_deck.
+
+    ``dt`` [s]: a time step of the shear alone (re-consolidation and shear; the packing keeps the one it
+    was made with, shear.in does not compare them), e.g. the dt-convergence study's factor x the size's
+    step; None = the size's step (:func:`analysis.config.size_dt`), the campaign's."""
     from .params import Ctx, deck_vars
 
-    return deck_vars("shear", Ctx(config, size, seed, tdir, case=case, pack_dir=pack_dir))
+    return deck_vars("shear", Ctx(config, size, seed, tdir, case=case, pack_dir=pack_dir, dt_shear=dt))

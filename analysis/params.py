@@ -36,11 +36,12 @@ class Ctx:
     tdir: str
     case: str | None = None
     pack_dir: str | None = None
+    dt_shear: float | None = None   # a time step of the shear alone (the dt-convergence study); None: the size's
 
     @property
     def dt(self) -> float:
         from .config import size_dt
-        return size_dt(self.config, self.size)
+        return size_dt(self.config, self.size) if self.dt_shear is None else float(self.dt_shear)
 
     @property
     def case_params(self) -> dict:

@@ -155,10 +155,11 @@ struct RateStateLaw
         const bool direct = eL > 0.0 && eL < 1e300 && m * inv_a < 700.0;
         if (mu_guess > 0.0 && mu_guess < m && Ftr - fn * mu_guess - kdt * speed_of_mu(mu_guess, lnC) < 0.0)
             m = mu_guess;
+        double w = 0.0;   // the law's speed at the last iterate
         for (int it = 1; it <= 200; it++)
         {
             const double z = m * inv_a;
-            double w, dw;   // law's speed at m and its derivative in mu
+            double dw;   // the law's speed at m (w) and its derivative in mu
             if (direct)
             {
                 // sinh and cosh from one expm1, without sinh's cancellation at small z
@@ -178,13 +179,14 @@ struct RateStateLaw
             double mn = m - h / hp;           // h <= 0, hp < 0: mn <= m
             if (!(mn > 0.0)) mn = 0.0;
             s.iterations = it;
+            // converged: the last step moved mu by <= 1e-15 relative, so w (the law's speed at m,
+            // accurate also when w kdt << Ftr) is the speed at the root to the same order
             if (!(mn < m) || m - mn <= 1e-15 * m) { m = mn < m ? mn : m; break; }
             m = mn;
         }
         s.mu = m;
-        // from the law (accurate also when w kdt << Ftr); the force balance then holds to
-        // round-off of Ftr: the caller takes |Ft| = Ftr - kdt w
-        s.w = speed_of_mu(m, lnC);
+        // the caller takes |Ft| = Ftr - kdt w: the force balance holds to round-off of Ftr
+        s.w = w;
         if (!(s.w > 0.0)) s.w = 0.0;
         if (s.w > w_all) s.w = w_all;
         return s;

@@ -254,9 +254,15 @@ namespace ContactModels
         Iceshear::RateStateLaw::Slip sl = rs.solve(Ftr, fn, kdt, lnC, rs.mu_of_lx(log(vrel) + lnC));
         if (!fresh)
         {
-            theta = rs.step(theta_old, sl.w, dt);
-            lnC = rs.ln_scale(theta);
-            sl = rs.solve(Ftr, fn, kdt, lnC, sl.mu);
+            // the state at the solved slip speed; solved again (from the first root: 1-2 Newton
+            // steps) unless theta moved by less than 1e-12 relative (mu by < B 1e-12)
+            const double theta_w = rs.step(theta_old, sl.w, dt);
+            if (fabs(theta_w - theta) > 1e-12 * theta)
+            {
+                theta = theta_w;
+                lnC = rs.ln_scale(theta);
+                sl = rs.solve(Ftr, fn, kdt, lnC, sl.mu);
+            }
         }
         *theta_h = theta;
 

@@ -121,7 +121,6 @@ struct ContactTally
     // dissipation in close_springs() (fix contact/energy, end of every step).
     double e_t_upd[2], e_t_kept[2], e_t_last[2];
     bool have_last;
-    double released;         // cumulative part of viscous[] from ended contacts' springs
 
     // histograms over (log10 v, log10 |Ft|) per kind
     bool hist_on;
@@ -157,7 +156,6 @@ struct ContactTally
         n_interactions = 0.0;
         for (int k = 0; k < 2; k++) e_t_upd[k] = e_t_kept[k] = e_t_last[k] = 0.0;
         have_last = false;
-        released = 0.0;
         clear_pairs();
         begin_step();
     }
@@ -174,12 +172,7 @@ struct ContactTally
     {
         for (int k = 0; k < 2; k++)
         {
-            if (have_last)
-            {
-                const double gone = e_t_last[k] - e_t_kept[k];
-                viscous[k] += gone;
-                released += gone;
-            }
+            if (have_last) viscous[k] += e_t_last[k] - e_t_kept[k];
             e_t_last[k] = e_t_upd[k];
         }
         have_last = true;
@@ -416,7 +409,7 @@ struct CoulombStep
     double e_friction;     // slip work of this step (update_history only)
     double Fdamp[3];       // dashpot force (0 while sliding)
     double vdamp[3];       // velocity across the dashpot (its work is Fdamp . vdamp dt): vtr here
-    double vrel;           // |vtr|: the speed of the paper's measure and of the histogram
+    double vrel;           // |vtr|: the speed of mu(v), the paper's measure and the histogram
     bool sliding;
 };
 
@@ -430,6 +423,9 @@ struct TangentialSite
     int espring_offset;
     const void *self;
 };
+
+// mu(v) of a pair without friction (coulomb_step's mu_of_v with mu_floor 0)
+struct ZeroFriction { double operator()(double) const { return 0.0; } };
 
 // The shear-history increment of tangential history (identical arithmetic): add vtr dt and
 // rotate the spring into the contact's tangent plane.
@@ -446,18 +442,24 @@ inline void increment_shear(const SurfacesIntersectData &sidata, double *shear, 
     shear[2] -= rsht * enz;
 }
 
-template <class SurfacesIntersectData>
+// mu_of_v(v) is the friction coefficient at slip speed v = |vtr|, with mu_of_v >= mu_floor at every
+// v: it is called only when the spring force exceeds mu_floor |Fn|, because below that the contact
+// sticks whatever mu(v) is -- the branch and the force are those of always evaluating it.
+template <class SurfacesIntersectData, class MuOfV>
 inline CoulombStep coulomb_step(const SurfacesIntersectData &sidata, double *shear, double shrmag_old_sq,
-                                double kt, double xmu, bool update_history)
+                                double kt, double mu_floor, const MuOfV &mu_of_v, bool update_history)
 {
     CoulombStep s;
+    s.vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
     const double shrmag = sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]);
     double Ft1 = -(kt * shear[0]);
     double Ft2 = -(kt * shear[1]);
     double Ft3 = -(kt * shear[2]);
 
     const double Ft_shear = kt * shrmag;
-    const double Ft_friction = xmu * fabs(sidata.Fn);
+    const double fn_abs = fabs(sidata.Fn);
+    const double xmu = Ft_shear <= mu_floor * fn_abs ? mu_floor : mu_of_v(s.vrel);
+    const double Ft_friction = xmu * fn_abs;
 
     double e_friction = 0.0, Ft_spring = Ft_shear;
     double Fdamp[3] = {0.0, 0.0, 0.0};

@@ -50,19 +50,19 @@ struct FrictionLaw
     double log_v_high;   // cached log10(v_high)
     double slope;        // (mu_slow - mu_fast) / log10(v_high / v_low)
     double mu_min;       // the smallest mu at any speed
-    bool constant;       // mu_slow == mu_fast
 
     FrictionLaw() : mu_slow(0), mu_fast(0), v_low(1e-6), v_high(1e-2), log_v_high(-2), slope(0),
-                    mu_min(0), constant(true) {}
+                    mu_min(0) {}
 
     FrictionLaw(double ms, double mf, double vl, double vh) :
         mu_slow(ms), mu_fast(mf), v_low(vl), v_high(vh),
         log_v_high(std::log10(vh)),
         slope((ms - mf) / std::log10(vh / vl)),
-        mu_min(ms < mf ? ms : mf), constant(ms == mf)
+        mu_min(ms < mf ? ms : mf)
     {}
 
     // friction coefficient at sliding speed v [m/s]
+    inline double operator()(const double v) const { return mu(v); }
     inline double mu(const double v) const
     {
         if (mu_slow == mu_fast || v <= v_low) return mu_slow;

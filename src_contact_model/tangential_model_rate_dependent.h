@@ -160,18 +160,10 @@ namespace ContactModels
         if (update_history) Iceshear::increment_shear(sidata, shear, dt);
 
         const double kt = sidata.kt;
-        const double vrel = sqrt(sidata.vtr1*sidata.vtr1 + sidata.vtr2*sidata.vtr2 + sidata.vtr3*sidata.vtr3);
+        // mu(v) >= mu_min: coulomb_step evaluates mu(v) (a log10) only above mu_min |Fn|
         const Iceshear::FrictionLaw & fl = law[sidata.itype*(ntypes+1)+sidata.jtype];
-        // mu(v) >= mu_min: a spring force at most mu_min |Fn| sticks at any v, so mu(v) (a log10)
-        // is needed only above it. The same comparison as coulomb_step's, so the branch, the force
-        // and the books are bitwise those with mu(v).
-        double xmu = fl.mu_min;
-        if (!fl.constant &&
-            !(kt * sqrt(shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2]) <= fl.mu_min * fabs(sidata.Fn)))
-            xmu = fl.mu(vrel);
-
-        Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, xmu, update_history);
-        cs.vrel = vrel;
+        const Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, shear, shrmag_old_sq, kt, fl.mu_min, fl,
+                                                                update_history);
         Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces,
                                              cs, site, kt, atom->nlocal, dt, update_history, atom->x);
     }

@@ -232,8 +232,8 @@ namespace ContactModels
             // no friction to solve for (a frictionless pair, or no normal force): history's
             // Coulomb step with mu = 0 -- the spring lets go, its energy booked as slip work
             const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
-            Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, S, shrmag_old_sq, kt, 0.0, true);
-            cs.vrel = vrel;
+            const Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, S, shrmag_old_sq, kt, 0.0,
+                                                                    Iceshear::ZeroFriction(), true);
             shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2]; *theta_h = 0.0;
             Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,
                                                  dt, true, atom->x);
@@ -246,7 +246,8 @@ namespace ContactModels
         // state: a new contact (theta = 0) starts at steady state of its first relative speed;
         // afterwards theta follows the evolution law exactly over this step at the slip speed w.
         // w and theta(w) by fixed point from w = |vtr|: theta moves by ~ w dt/dc per step, so
-        // the second pass changes w by O(dt/dc) relative and a third is not needed.
+        // the second pass changes w by O(dt/dc) relative and a third is not needed (and the
+        // second is skipped when theta(w) = theta(|vtr|) to 1e-12).
         const double theta_old = *theta_h;
         const bool fresh = !(theta_old > 0.0);
         double theta = fresh ? rs.theta_init(vrel) : rs.step(theta_old, vrel, dt);

@@ -72,6 +72,24 @@ inline double fast_log10(double x)
     return (e + l2) * 0.30102999566398120;
 }
 
+// A pair that parts must start its next contact from zero history (tangential spring, dashpot,
+// rate-and-state theta, espring, evp's plastic offset). LIGGGHTS zeroes a pair's history only in
+// surfacesClose, which its pair loop calls for pairs between radsum and contact_distance_factor *
+// radsum -- never at the default factor 1, so a pair that separated kept its old spring until the
+// next re-neighbouring and a re-contact within that interval continued it. Mesh and primitive walls
+// already clear the history of a sphere that leaves (cleanUpContacts / vectorZeroizeN). Our
+// sub-models ask for the band in connectToProperties, as hooke/stiffness does for its elastic
+// potential: 1 % of radsum (>= 1 % of the smallest diameter) is crossed in one step only above a
+// normal speed of 0.01 radsum / dt (a wall: 0.01 r / dt, 40 m/s for a 4 mm sphere at dt 1e-6 s),
+// so every pair that parts spends a step inside it.
+const double CONTACT_DISTANCE_FACTOR = 1.01;
+
+template <class Neighbor>
+inline void request_surfaces_close(Neighbor *neighbor)
+{
+    neighbor->register_contact_dist_factor(CONTACT_DISTANCE_FACTOR);
+}
+
 // Weight of one contact's energy in the tally: a pair whose partner is a ghost atom is computed
 // on both ranks (newton off), so each counts half; wall contacts also scale by their area ratio.
 // Returns the count weight w; wa = w times the area ratio.

@@ -59,6 +59,7 @@ NORMAL_MODEL(EVP,evp,20)
 #include "contact_tally.h"
 #include "atom.h"
 #include "update.h"
+#include "neighbor.h"
 #include "force.h"
 #include "error.h"
 #include <cmath>
@@ -134,6 +135,8 @@ namespace ContactModels
           c.fp_per_chord = sigma_p[i][j] * thickness;
           c.two_zeta = 2.0 * zeta[i][j];
         }
+      // a pair that parts starts its next contact from zero history (contact_tally.h)
+      Iceshear::request_surfaces_close(neighbor);
     }
 
     inline double stressStrainExponent() { return 1.; }

@@ -64,6 +64,7 @@ TANGENTIAL_MODEL(TANGENTIAL_RATE_DEPENDENT,rate_dependent,20)
 #include <cmath>
 #include <vector>
 #include "update.h"
+#include "neighbor.h"
 #include "atom.h"
 #include "error.h"
 
@@ -144,6 +145,8 @@ namespace ContactModels
                 }
                 law[i*(ntypes+1)+j] = Iceshear::FrictionLaw(mu_slow[i][j], mu_fast[i][j], v_low, v_high);
             }
+        // a pair that parts starts its next contact from zero history (contact_tally.h)
+        Iceshear::request_surfaces_close(neighbor);
     }
 
     inline void surfacesIntersect(const SurfacesIntersectData & sidata, ForceData & i_forces, ForceData & j_forces)

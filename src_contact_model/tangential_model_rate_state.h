@@ -72,6 +72,7 @@ TANGENTIAL_MODEL(TANGENTIAL_RATE_STATE,rate_state,21)
 #include <cstdio>
 #include <vector>
 #include "update.h"
+#include "neighbor.h"
 #include "atom.h"
 #include "error.h"
 
@@ -179,6 +180,8 @@ namespace ContactModels
                 law[i*(ntypes+1)+j] = Iceshear::RateStateLaw(mu0[i][j], aa[i][j], bb[i][j], v0, dc, tc,
                                                              (int)law_switch, mu_max, v_init);
             }
+        // a pair that parts starts its next contact from zero history (contact_tally.h)
+        Iceshear::request_surfaces_close(neighbor);
     }
 
     // The friction is implicit in the slip speed (rate_state_law.h, solve()): the contact is a

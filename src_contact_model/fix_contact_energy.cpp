@@ -48,8 +48,9 @@ using namespace FixConst;
 
 enum { NSCALAR = 24 };
 // 2: measures of a bin interleaved; 3: stick/slip split of the paper measure, interaction
-// histogram, thickness
-static const int RESTART_VERSION = 3;
+// histogram, thickness; 4: the springs held at the last step (e_t_last), so that contacts which end
+// in the first step after a restart are booked (3 is still read, without them)
+static const int RESTART_VERSION = 4;
 enum { NTOT = 18 };   // cumulative totals in a restart
 
 FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
@@ -60,6 +61,17 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
   pairs(false), thickness(0.0), fix_ms(NULL),
   reduced(NSCALAR, 0.0)
 {
+  // one account per run: the tally is one per LAMMPS instance, so a second fix would book every
+  // ended spring twice and reset the first's totals
+  for (int i = 0; i < modify->nfix; i++)
+    if (modify->fix[i] && strcmp(modify->fix[i]->style, "contact/energy") == 0) {
+      char buf[256];
+      snprintf(buf, sizeof(buf), "fix contact/energy: fix %s already keeps the books of this run "
+               "(one contact/energy fix per run; unfix %s first or give this one its ID)",
+               modify->fix[i]->id, modify->fix[i]->id);
+      error->all(FLERR, buf);
+    }
+
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "every") == 0) {
@@ -296,6 +308,12 @@ void FixContactEnergy::write_restart(FILE *fp)
       MPI_Allreduce(const_cast<double*>(&h[0]), &s[0], (int)h.size(), MPI_DOUBLE, MPI_SUM, world);
       buf.insert(buf.end(), s.begin(), s.end());
     }
+  // the springs of the last step's contacts, against which the first step after a restart finds
+  // the contacts that ended (ContactTally::close_springs)
+  double et[2] = { tally.e_t_last[0], tally.e_t_last[1] }, et_g[2];
+  MPI_Allreduce(et, et_g, 2, MPI_DOUBLE, MPI_SUM, world);
+  buf.push_back(tally.have_last ? 1.0 : 0.0);
+  buf.push_back(et_g[0]); buf.push_back(et_g[1]);
   if (comm->me == 0) {
     int size = (int)(buf.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -306,7 +324,8 @@ void FixContactEnergy::write_restart(FILE *fp)
 void FixContactEnergy::restart(char *raw)
 {
   double *b = (double *) raw;
-  if ((int)b[0] != RESTART_VERSION)
+  const int version = (int)b[0];
+  if (version != RESTART_VERSION && version != 3)
     error->all(FLERR, "fix contact/energy: restart file written by another version of this fix");
   if (b[1] != vmin || b[2] != vmax || (int)b[3] != nv || b[4] != fmin || b[5] != fmax || (int)b[6] != nf
       || (b[7] != 0.0) != pairs || b[8] != thickness) {
@@ -339,4 +358,13 @@ void FixContactEnergy::restart(char *raw)
       for (size_t i = 0; i < dst.size(); i++) dst[i] = m*h[i];
       h += dst.size();
     }
+  if (version >= 4)
+  {
+    tally.have_last = h[0] != 0.0;
+    tally.e_t_last[0] = m*h[1];
+    tally.e_t_last[1] = m*h[2];
+  }
+  else if (comm->me == 0)
+    error->warning(FLERR, "fix contact/energy: a restart of version 3 does not hold the last step's "
+                   "springs: those of contacts that end in the first step are not booked");
 }

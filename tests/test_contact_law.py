@@ -361,6 +361,41 @@ def test_spring_of_an_ended_contact_is_booked(liggghts, tmp_path, tangential, pa
 
 
 @pytest.mark.engine
+@pytest.mark.parametrize("tangential", ["rate_dependent", "rate_state"])
+@pytest.mark.parametrize("pair", [0, 1])
+def test_books_across_a_restart_equal_a_straight_run(liggghts, tmp_path, tangential, pair):
+    """The loaded contact of separate.in ends in the first step after a restart: the load, then
+    write_restart, read_restart and the separation must book what the straight run books -- to
+    1e-12 of the energy put in (the same arithmetic; the restart round-trips doubles). Before the
+    fix the springs of the last step were not in the restart: the viscous total missed E_t."""
+    v = {"tangential": tangential, "pair": pair}
+    straight = thermo_blocks(run_deck(SEPARATE, tmp_path / "straight", v))
+    run_deck(SEPARATE, tmp_path / "split", {**v, "stage": 1})
+    resumed = thermo_blocks(run_deck(SEPARATE, tmp_path / "split", {**v, "stage": 2}))[-1]
+    load, after = straight
+    put_in = load["ce[5]"][-1] + load["ce[8]"][-1] + load["ce[7]"][-1] + load["ce[1]"][-1] + load["ce[2]"][-1]
+    assert load["ce[8]"][-1] > 1e-8, "the spring was not loaded: the deck no longer tests this"
+    for col in ("ce[1]", "ce[2]", "ce[5]", "ce[7]", "ce[8]"):
+        assert abs(resumed[col][-1] - after[col][-1]) <= 1e-12 * put_in, col
+
+
+@pytest.mark.engine
+def test_a_second_contact_energy_fix_is_refused(liggghts, tmp_path):
+    """The tally is one per run: a second fix would book every ended spring twice and wipe the
+    first's totals. One line names the fix that keeps the books."""
+    deck = tmp_path / "two.in"
+    deck.write_text(SEPARATE.read_text().replace("fix ce all contact/energy",
+                                                 "fix ce all contact/energy\nfix ce2 all contact/energy"))
+    with pytest.raises(RuntimeError) as err:
+        run_deck(deck, tmp_path, {"nload": 10})
+    assert "fix contact/energy: fix ce already keeps the books of this run" in str(err.value)
+    # the same ID again replaces it (LAMMPS' own rule): allowed
+    deck.write_text(SEPARATE.read_text().replace("fix ce all contact/energy",
+                                                 "fix ce all contact/energy\nfix ce all contact/energy"))
+    run_deck(deck, tmp_path / "same", {"nload": 10})
+
+
+@pytest.mark.engine
 def test_stored_energy_counted_once_with_compute_pair_gran_local(liggghts, tmp_path):
     """compute pair/gran/local runs extra force passes (computeflag 0) on its output steps -- here
     every step: the "stored now" sums (elastic_n, elastic_t, contacts) must equal a run without it,

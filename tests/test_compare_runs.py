@@ -1,0 +1,37 @@
+"""tools/compare_runs.py: the jam criterion and the per-case table (pure functions, no engine)."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+spec = importlib.util.spec_from_file_location("compare_runs", Path(__file__).resolve().parents[1] / "tools" / "compare_runs.py")
+cr = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(cr)
+
+
+def test_jam_is_a_share_of_the_work():
+    assert cr.is_jammed(24.0, 42.4)            # af7c740's large seed 2, mu = 0.7
+    assert not cr.is_jammed(0.02, 3.4)
+    assert not cr.is_jammed(0.0, 0.0)          # no work: nan share, not jammed
+    assert math.isnan(cr.stored_share(1.0, 0.0))
+
+
+def test_case_table_means_and_scatter():
+    rows = [{"size": "large", "case": "mu0.7", "seed": s, "tree": t, "f": v}
+            for t, vals in (("before", [10.0, 12.0, 14.0]), ("after", [20.0, 21.0, 22.0]))
+            for s, v in enumerate(vals, 1)]
+    t = cr.case_table(pd.DataFrame(rows), "f")
+    (r,) = t.itertuples()
+    assert (r.before_mean, r.after_mean) == (12.0, 21.0)
+    assert r.before_sd == pytest.approx(2.0) and r.after_sd == pytest.approx(1.0)
+    assert r.change_rel == pytest.approx(0.75)
+    # se = sqrt(4/3 + 1/3) = 1.29; a change of 9 is beyond 2 se
+    assert r.beyond_2se is True
+    rows2 = [dict(r, f=r["f"] - (8.5 if r["tree"] == "after" else 0.0)) for r in rows]
+    (r2,) = cr.case_table(pd.DataFrame(rows2), "f").itertuples()
+    assert r2.beyond_2se is False            # 0.5 < 2.58

@@ -35,3 +35,13 @@ def test_case_table_means_and_scatter():
     rows2 = [dict(r, f=r["f"] - (8.5 if r["tree"] == "after" else 0.0)) for r in rows]
     (r2,) = cr.case_table(pd.DataFrame(rows2), "f").itertuples()
     assert r2.beyond_2se is False            # 0.5 < 2.58
+
+
+def test_cpu_seconds_sums_the_benchmark_files(tmp_path):
+    for kind, rel, cpu in (("pack", "large/seed1.tsv", 20.0), ("shear", "large/seed1/mu0.1.tsv", 80.0),
+                           ("shear", "small/seed1/mu0.1.tsv", 300.0)):
+        f = tmp_path / "benchmarks" / kind / rel
+        f.parent.mkdir(parents=True, exist_ok=True)
+        f.write_text("s\th:m:s\tmax_rss\tcpu_time\n104.4\t0:01:44\t204.8\t%g\n" % cpu)
+    got = cr.cpu_seconds(tmp_path)
+    assert got == {"pack": 20.0, "shear": 380.0, "shear large": 80.0, "shear small": 300.0}

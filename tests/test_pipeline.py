@@ -84,6 +84,31 @@ def test_dry_run_full_campaign_has_20_shear_runs():
     assert counts["run_tables"] == 20 and counts["report"] == 1
 
 
+@needs_snakemake
+@pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
+def test_longest_jobs_first():
+    """Snakemake's priorities follow the jobs' cost (workflow/rules/common.smk, job_cost): every small-block
+    shear (3.2x the sphere-steps of a large one) before every large one, rate_state before the other laws of
+    its size, a size's packings before its shears."""
+    p = dry_run("--cores", "2", "--forceall")
+    assert p.returncode == 0, p.stdout + p.stderr
+    prio: dict[tuple, int] = {}
+    rule = wc = None
+    for ln in p.stdout.splitlines():
+        s = ln.strip()
+        if s.startswith("rule ") and s.endswith(":"):
+            rule, wc = s[5:-1], None
+        elif s.startswith("wildcards:"):
+            wc = dict(kv.split("=", 1) for kv in s[len("wildcards:"):].strip().split(", "))
+        elif s.startswith("priority:") and rule in ("pack", "shear") and wc:
+            prio[(rule, wc["size"], wc.get("case"))] = int(s.split(":")[1])
+    shear = {k: v for k, v in prio.items() if k[0] == "shear"}
+    assert min(v for k, v in shear.items() if k[1] == "small") > max(v for k, v in shear.items() if k[1] == "large")
+    for size in ("small", "large"):
+        assert shear[("shear", size, "ratestate")] >= shear[("shear", size, "mu0.4")]
+        assert prio[("pack", size, None)] > max(v for k, v in shear.items() if k[1] == size)
+
+
 def job_resources(dry_run_stdout: str) -> dict[str, list[dict[str, str]]]:
     """rule name -> the `resources:` of each of its jobs, as Snakemake's dry run prints them."""
     out: dict[str, list[dict[str, str]]] = {}

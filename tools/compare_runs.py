@@ -8,9 +8,9 @@ checkout (config/studies/history_reset.yaml says how), then
 
     .venv/bin/python tools/compare_runs.py BEFORE_RESULTS AFTER_RESULTS --out docs/measured/history_reset
 
-writes report.md (stamped with both commits, read from each tree's run_state.json where the
-pipeline records it, else given with --before-commit/--after-commit) and runs.csv (one row per run
-and tree). Reads, per run, results/tables/runs/<size>/seed<k>/<case>/run_metrics.json and
+writes report.md (stamped with both commits: each tree's checkout, or --before-commit/--after-commit)
+and runs.csv (one row per run and tree), and prints both trees' CPU time from Snakemake's benchmark
+files (pack and shear jobs: the campaign's cost before and after a speed-up, the same command). Reads, per run, results/tables/runs/<size>/seed<k>/<case>/run_metrics.json and
 results/shear/<size>/seed<k>/<case>/timeseries.csv.
 
 A run is called **jammed** when the elastic energy stored in its contacts at the end of the shear
@@ -108,6 +108,23 @@ def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+def cpu_seconds(results: Path) -> dict[str, float]:
+    """CPU time [s] of a tree's engine jobs from Snakemake's benchmark files (cpu_time column):
+    'pack', 'shear', and 'shear <size>' per block size."""
+    out: dict[str, float] = {}
+    for kind in ("pack", "shear"):
+        for f in sorted((results / "benchmarks" / kind).glob("**/*.tsv")):
+            t = pd.read_csv(f, sep="\t")
+            if "cpu_time" not in t or not len(t):
+                continue
+            cpu = float(t["cpu_time"].iloc[-1])
+            out[kind] = out.get(kind, 0.0) + cpu
+            if kind == "shear":
+                size = f.relative_to(results / "benchmarks" / kind).parts[0]
+                out[f"shear {size}"] = out.get(f"shear {size}", 0.0) + cpu
+    return out
+
+
 def git_commit(tree: Path) -> str:
     try:
         return subprocess.run(["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True,
@@ -124,7 +141,7 @@ def fmt(x, spec=".3g") -> str:
     return format(x, spec)
 
 
-def markdown(df: pd.DataFrame, stamps: dict) -> str:
+def markdown(df: pd.DataFrame, stamps: dict, cpu: dict | None = None) -> str:
     lines = ["# Before and after: " + stamps["what"], "",
              f"Made by `tools/compare_runs.py` on {stamps['date']}: before = `{stamps['before']}` "
              f"(commit {stamps['before_commit']}), after = `{stamps['after']}` (commit {stamps['after_commit']}); "
@@ -149,6 +166,13 @@ def markdown(df: pd.DataFrame, stamps: dict) -> str:
             return f"{len(j)} of {int((g.tree == tree).sum())}" + (
                 f" (seed {', '.join(str(s) for s in j.seed)})" if len(j) else "")
         lines.append(f"| {size} | {case} | {seeds('before')} | {seeds('after')} |")
+    if cpu:
+        keys = sorted(set(cpu["before"]) | set(cpu["after"]))
+        lines += ["", "## CPU time of the engine jobs (Snakemake's benchmark files, cpu_time) [s]", "",
+                  "| jobs | before | after | after / before |", "|---|---|---|---|"]
+        for k in keys:
+            b, a = cpu["before"].get(k, float("nan")), cpu["after"].get(k, float("nan"))
+            lines.append(f"| {k} | {fmt(b, '.0f')} | {fmt(a, '.0f')} | {fmt(a / b if b else float('nan'), '.2f')} |")
     lines += ["", "## Every run", "",
               "| tree | size | seed | case | mean F [N/m] | peak F [N/m] | sawtooth | stored at end [J] | work [J] | "
               "stored share | closure |", "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -180,7 +204,10 @@ def main(argv=None) -> int:
               "date": pd.Timestamp.now(tz="UTC").strftime("%Y-%m-%d %H:%M UTC")}
     args.out.mkdir(parents=True, exist_ok=True)
     df.to_csv(args.out / "runs.csv", index=False)
-    (args.out / "report.md").write_text(markdown(df, stamps))
+    cpu = {"before": cpu_seconds(args.before), "after": cpu_seconds(args.after)}
+    (args.out / "report.md").write_text(markdown(df, stamps, cpu))
+    for tree in ("before", "after"):
+        print(f"compare_runs: {tree} CPU [s]: " + ", ".join(f"{k} {v:.0f}" for k, v in sorted(cpu[tree].items())))
     print(f"compare_runs: {len(df)} runs -> {args.out}/report.md, runs.csv")
     return 0
 

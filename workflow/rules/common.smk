@@ -57,6 +57,26 @@ def engine_for(wc):
     return engine_binary(config, wc.size)
 
 
+def job_cost(size, case=None) -> float:
+    """Relative CPU cost of a pack or shear job of a block size (and case): its sphere-steps, i.e. blocks
+    (box area / block area) x spheres per block (resolution^2 x aspect) / dt; rate_state costs more per step
+    than the other laws (docs/benchmark.md), counted here as a tie-breaker only."""
+    b = config["block_sizes"][size]
+    cost = b["resolution"] ** 2 * (b["height"] / b["width"]) / (b["width"] * b["height"] * b["dt"])
+    if case is not None and config["friction_cases"][case].get("law") == "rate_state":
+        cost *= 1.01
+    return cost
+
+
+def job_priority(wc) -> int:
+    """Snakemake priority (higher starts first): the longest jobs first, so that a campaign on a few cores
+    does not end on a long shear started last. 100 = the costliest size's job; packs of a size go before
+    its shears."""
+    top = max(job_cost(s) for s in SIZES) * 1.01
+    case = getattr(wc, "case", None)
+    return int(round(100 * job_cost(wc.size, case) / top)) + (0 if case else 2)
+
+
 def res(rule_name, key):
     """A rule's resource from config['resources'] (the one place they are set; profiles do not repeat them)."""
     r = config["resources"]

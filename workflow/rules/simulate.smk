@@ -53,6 +53,7 @@ rule pack:
         f"{RES}/logs/pack/{{size}}/seed{{seed}}.log",
     benchmark:
         f"{RES}/benchmarks/pack/{{size}}/seed{{seed}}.tsv"
+    priority: job_priority
     resources:
         runtime=res("pack", "runtime"),
         mem_mb=res("pack", "mem_mb"),
@@ -81,6 +82,7 @@ rule shear:
         f"{RES}/logs/shear/{RUN}.log",
     benchmark:
         f"{RES}/benchmarks/shear/{RUN}.tsv"
+    priority: job_priority
     resources:
         runtime=res("shear", "runtime"),
         mem_mb=res("shear", "mem_mb"),

@@ -64,6 +64,11 @@ class Param:
     value: Callable[[Ctx], Any] | None = None   # the pipeline's value; None = omit (the deck default)
     doc_default: str | None = None   # the default as the docs show it (default: from `default`)
     where: str = "lib/vars.in"   # the file that defines it (`variable NAME index ...`)
+    # the records checks.sh writes and compares (docs/decks.md "Records"):
+    pack: str = ""               # the packing's pack_vars.in: "match" = recorded, and its shear must have the same;
+                                 # "record" = recorded only; "" = not recorded
+    resume: bool = False         # a checkpoint's run_vars.in records it, and its resume must have the same
+    only: str = ""               # "superquadric": recorded and compared only with superquadric templates
 
     # ---------------------------------------------------------------- derived texts
     def enum(self) -> tuple | None:
@@ -188,62 +193,64 @@ PARAMS: list[Param] = [
           decks=BOTH, value=lambda c: "."),
     Param("size", "small", "–", "block size: a template family in `inputs/templates/`: `small` (0.02×0.03 m) or "
           "`large` (0.04×0.06 m); any name with `-var tdir`", allowed="a family in `inputs/templates/`",
-          config="block_sizes.<size>", decks=BOTH, value=lambda c: c.size),
+          config="block_sizes.<size>", decks=BOTH, value=lambda c: c.size, pack="match", resume=True),
     Param("nres", "2", "–", "template resolution: spheres along the short side", check="int1",
           message="an integer >= 1: spheres along the short side", placed=True,
           config="block_sizes.<size>.resolution", decks=BOTH,
-          value=lambda c: c.config["block_sizes"][c.size]["resolution"]),
+          value=lambda c: c.config["block_sizes"][c.size]["resolution"], pack="match", resume=True),
     Param("ratio", "2", "–", "sphere diameter / sphere spacing in the template", check="gt0",
           message="a number > 0: sphere diameter / spacing", placed=True, config="block_sizes.<size>.ratio",
-          decks=BOTH, value=lambda c: _g(float(c.config["block_sizes"][c.size]["ratio"]))),
+          decks=BOTH, value=lambda c: _g(float(c.config["block_sizes"][c.size]["ratio"])), pack="match", resume=True),
     Param("tdir", "${root}/inputs/templates/${size}_n${nres}_r${ratio}", "path",
           "template directory (with `info.in` and `templates.in`, made by `tools/make_templates.py`)",
           allowed="has `info.in`, `templates.in`", config="(the templates rule)", decks=BOTH,
-          value=lambda c: c.tdir),
+          value=lambda c: c.tdir, pack="record"),
     Param("seed", "1", "–", "run seed: insertion positions, template choice (orientation), lid insertion",
-          allowed="integer 1..500 (`lib/seeds.in`)", config="(the job)", decks=BOTH, value=lambda c: c.seed),
+          allowed="integer 1..500 (`lib/seeds.in`)", config="(the job)", decks=BOTH, value=lambda c: c.seed,
+          pack="match", resume=True),
     # ---- box and specimen
     Param("L", "0.6", "m", "box inner length (specimen length)", check="gt0", config="box.length",
-          decks=BOTH, value=_num("box", "length")),
+          decks=BOTH, value=_num("box", "length"), pack="match", resume=True),
     Param("H", "0.4", "m", "nominal specimen height (sets the split and the block count)", check="gt0",
-          config="box.target_height", decks=BOTH, value=_num("box", "target_height")),
+          config="box.target_height", decks=BOTH, value=_num("box", "target_height"), pack="match", resume=True),
     Param("y_split", "$(v_H/2.0)", "m", "height of the split between the lower and the upper half", check="gt0",
-          allowed="+ < H", doc_default="H/2"),
+          allowed="+ < H", doc_default="H/2", pack="match", resume=True),
     Param("phi_est", "0.87", "–", "expected solid area fraction; sets the default block count", check="gt0",
           allowed="+ ≤ 1"),
     Param("nblocks", None, "–", "number of blocks (full size: 348 small, 87 large; CI: 37 small)",
           doc_default="floor(phi_est L H / (a b))", where="lib/derived.in"),
-    Param("ins_factor", "3.0", "–", "insertion region height / H", check="gt0"),
+    Param("ins_factor", "3.0", "–", "insertion region height / H", check="gt0", pack="match", resume=True),
     Param("flange", "0.08", "m", "flange width (> the shear displacement)", check="gt0",
-          allowed="+ > d_shear (shear)", config="box.flange", decks=BOTH, value=_flange),
+          allowed="+ > d_shear (shear)", config="box.flange", decks=BOTH, value=_flange, pack="match", resume=True),
     # ---- material and contact
     Param("sigma_n", "5760", "Pa", "confining pressure; lid load F = sigma_n L t", check="gt0",
-          config="loading.sigma_n", decks=BOTH, value=_num("loading", "sigma_n")),
+          config="loading.sigma_n", decks=BOTH, value=_num("loading", "sigma_n"), resume=True),
     Param("rho", "917", "kg/m³", "ice density (blocks and lid)", check="gt0", config="material.density",
-          decks=BOTH, value=_num("material", "density")),
+          decks=BOTH, value=_num("material", "density"), resume=True),
     Param("g", "9.81", "m/s²", "gravity (−y)", check="gt0", config="material.gravity", decks=BOTH,
-          value=_num("material", "gravity")),
+          value=_num("material", "gravity"), resume=True),
     Param("dt", "5e-6", "s", "time step", check="gt0", allowed="+ ≤ dt_safety · dt_c",
-          config="block_sizes.<size>.dt", decks=BOTH, value=lambda c: _g(c.dt)),
+          config="block_sizes.<size>.dt", decks=BOTH, value=lambda c: _g(c.dt), resume=True),
     Param("zeta", "0.3", "–", "damping ratio (fraction of critical), normal and tangential", check="ge0",
-          config="material.damping_ratio", decks=BOTH, value=_num("material", "damping_ratio")),
+          config="material.damping_ratio", decks=BOTH, value=_num("material", "damping_ratio"), resume=True),
     Param("kn_pa", "4e8", "Pa", "normal contact stiffness per unit thickness (paper Table 1); stock "
           "hooke/stiffness uses kn = kn_pa·t in N/m", check="gt0", config="material.normal_stiffness",
-          decks=BOTH, value=_num("material", "normal_stiffness")),
+          decks=BOTH, value=_num("material", "normal_stiffness"), resume=True),
     Param("kt_pa", "1.5e8", "Pa", "tangential contact stiffness per unit thickness; stock hooke/stiffness "
           "uses kt = kt_pa·t in N/m", check="gt0", config="material.tangential_stiffness", decks=BOTH,
-          value=_num("material", "tangential_stiffness")),
+          value=_num("material", "tangential_stiffness"), resume=True),
     Param("plastic_pa", "2e8", "Pa", "plastic limit (evp only)", check="gt0", config="material.plastic_limit",
-          decks=BOTH, value=_num("material", "plastic_limit")),
+          decks=BOTH, value=_num("material", "plastic_limit"), resume=True),
     Param("normal_model", "evp", "–", "`pair_style gran model ...`: `evp` (ours), stock `hooke/stiffness`",
           allowed="a combination we build (`engine/user.whitelist`)", config="engine.normal_model",
-          decks=BOTH, value=lambda c: c.config["engine"]["normal_model"]),
+          decks=BOTH, value=lambda c: c.config["engine"]["normal_model"], pack="match", resume=True),
     Param("tangential_model", "rate_dependent", "–", "tangential model of the packing: `rate_dependent` "
           "(ours), stock `history` (uses mu_slow)", allowed="a combination we build",
-          config="engine.tangential_model", decks=BOTH, value=lambda c: c.config["engine"]["tangential_model"]),
+          config="engine.tangential_model", decks=BOTH, value=lambda c: c.config["engine"]["tangential_model"],
+          pack="match", resume=True),
     Param("energy", "1", "–", "shear: `fix contact/energy` (our engine) or none (energy columns 0)",
           check=(("0", "no fix contact/energy"), ("1", "fix contact/energy")), config="engine.energy",
-          decks=BOTH, value=lambda c: int(bool(c.config["engine"]["energy"]))),
+          decks=BOTH, value=lambda c: int(bool(c.config["engine"]["energy"])), resume=True),
     Param("integrator", "planar", "–", "rigid-body integrator of the blocks and the lid: `planar` = "
           "[`fix multisphere/planar`](commands/fix_multisphere_planar.md) (our engine; serial; bitwise the stock "
           "result, so packings and checkpoints of either integrator continue with the other and are not "
@@ -251,9 +258,10 @@ PARAMS: list[Param] = [
           check=(("planar", "fix multisphere/planar"), ("multisphere", "stock fix multisphere")), placed=True,
           config="engine.integrator", decks=BOTH, value=lambda c: _schema(c, "engine", "integrator")),
     Param("lid_gap", "0.001", "m", "clearance between the lid ends and the walls (lid length L − 2·lid_gap)",
-          check="ge0", allowed="+ < L/2"),
+          check="ge0", allowed="+ < L/2", pack="match", resume=True),
     Param("zwall", "0.04", "m", "half extent of the wall panels in z", check="gt0",
-          config="box.wall_half_depth", decks=BOTH, value=_opt_num("box", "wall_half_depth")),
+          config="box.wall_half_depth", decks=BOTH, value=_opt_num("box", "wall_half_depth"),
+          pack="match", resume=True),
     Param("dt_safety", "0.5", "–", "the checks accept dt ≤ dt_safety · dt_c, the contact's stability "
           "estimate (given by the pipeline when it differs)", allowed="0 < dt_safety ≤ 1",
           config="numerics.dt_safety", decks=BOTH, value=_dt_safety),
@@ -269,7 +277,8 @@ PARAMS: list[Param] = [
           placed=True),
     Param("sq_rolling", "face", "–", "superquadric: contact moment model, `face` "
           "([rolling model face](commands/rolling_model_face.md)) or `off` (a single contact point: rocks)",
-          check=(("face", "the flat face's moment"), ("off", "a single contact point")), placed=True),
+          check=(("face", "the flat face's moment"), ("off", "a single contact point")), placed=True,
+          pack="match", resume=True, only="superquadric"),
     # ---- packing
     Param("mu_pack", "0.4", "–", "friction (slow = fast) during packing: all cases shear the same packing",
           check="ge0", config="material.mu_pack", decks=PACK, value=_num("material", "mu_pack")),
@@ -284,32 +293,33 @@ PARAMS: list[Param] = [
     Param("pack_dir", "${root}/results/pack/${size}/seed${seed}", "path",
           "packing directory (shear: the packing it reads)",
           allowed="shear: has `pack.restart`, `pack_vars.in`", config="(the job)", decks=SHEAR,
-          value=lambda c: c.pack_dir),
+          value=lambda c: c.pack_dir, resume=True),
     # ---- friction case
     Param("mu", "0.4", "–", "friction case of shear.in: `0.1`, `0.4`, `0.7`, `ratedep` (0.7 slow / 0.1 fast), "
           "`custom` (the pipeline: always `custom` with the case's four numbers)",
           allowed="a case `lib/friction_<mu>.in`", config="friction_cases.<case>", decks=SHEAR,
-          value=lambda c: "custom"),
+          value=lambda c: "custom", resume=True),
     Param("mu_slow", None, "–", "slow friction coefficient: overrides the case (`custom`: 0.4)",
           allowed="≥ 0", config="friction_cases.<case>.mu_slow", decks=SHEAR, value=_case("mu_slow"),
-          doc_default="from case", where="lib/friction_<mu>.in"),
+          doc_default="from case", where="lib/friction_<mu>.in", resume=True),
     Param("mu_fast", None, "–", "fast friction coefficient: overrides the case (`custom`: 0.4)",
           allowed="≥ 0", config="friction_cases.<case>.mu_fast", decks=SHEAR, value=_case("mu_fast"),
-          doc_default="from case", where="lib/friction_<mu>.in"),
+          doc_default="from case", where="lib/friction_<mu>.in", resume=True),
     Param("v_low", "1e-6", "m/s", "rate-dependent friction: speed below which mu = mu_slow (log-linear to v_high)",
-          check="gt0", config="friction_cases.<case>.v_low", decks=SHEAR, value=_case("v_low")),
+          check="gt0", config="friction_cases.<case>.v_low", decks=SHEAR, value=_case("v_low"), resume=True),
     Param("v_high", "1e-2", "m/s", "rate-dependent friction: speed above which mu = mu_fast", check="gt0",
-          allowed="+ > v_low", config="friction_cases.<case>.v_high", decks=SHEAR, value=_case("v_high")),
+          allowed="+ > v_low", config="friction_cases.<case>.v_high", decks=SHEAR, value=_case("v_high"),
+          resume=True),
     # ---- shear
     Param("run_dir", "${root}/results/shear/${size}/seed${seed}/${mu}", "path", "shear output directory",
           config="(the job)"),
     Param("v_shear", "0.02", "m/s", "upper half velocity (+x)", check="gt0", config="loading.shear_velocity",
-          decks=SHEAR, value=_num("loading", "shear_velocity")),
+          decks=SHEAR, value=_num("loading", "shear_velocity"), resume=True),
     Param("d_shear", "0.06", "m", "shear displacement (3 s)", check="gt0", config="loading.displacement",
           decks=SHEAR, value=_num("loading", "displacement")),
     Param("ts_dt", "1e-3", "s", "time-series interval (1 kHz); forces are averaged over it", check="gt0",
           allowed="+ ≥ dt", config="numerics.timeseries_interval", decks=SHEAR,
-          value=_num("numerics", "timeseries_interval")),
+          value=_num("numerics", "timeseries_interval"), resume=True),
     Param("dump_dt", "0.1", "s", "sphere dump interval", check="gt0", config="numerics.dump_interval",
           decks=SHEAR, value=_num("numerics", "dump_interval")),
     Param("ckpt_dt", "0.25", "s", "checkpoint interval", check="gt0", config="numerics.checkpoint_interval",
@@ -318,17 +328,18 @@ PARAMS: list[Param] = [
           decks=SHEAR, value=_num("numerics", "progress_interval")),
     Param("hist_every", "20000", "steps", "contact/energy histogram write interval", check="int1",
           message="an integer >= 1 (steps)", config="numerics.histogram_interval (÷ dt)", decks=SHEAR,
-          value=lambda c: max(1, int(round(float(c.config["numerics"]["histogram_interval"]) / c.dt)))),
+          value=lambda c: max(1, int(round(float(c.config["numerics"]["histogram_interval"]) / c.dt))), resume=True),
     Param("t_vramp", "0.05", "s", "the upper box's speed ramps linearly 0 → v_shear over t_vramp (0 = a step); "
           "the run is t_vramp/2 longer, so the displacement reaches d_shear", check="ge0",
-          config="loading.ramp_time", decks=SHEAR, value=lambda c: _g(float(_schema(c, "loading", "ramp_time")))),
+          config="loading.ramp_time", decks=SHEAR, value=lambda c: _g(float(_schema(c, "loading", "ramp_time"))),
+          resume=True),
     Param("hist_win", "0.004", "m", "displacement at which `histogram*.csv` are copied to "
           "`hist/<name>.<step>.csv` (start of Fig. 5's steady window; 0 = no snapshot)", check="ge0",
           config="analysis.fig5_window", decks=SHEAR, value=_hist_win),
     Param("tdamp", "on", "–", "tangential dashpot of sticking contacts (`pair_style gran ... "
           "tangential_damping`, [normal_model_evp.md](commands/normal_model_evp.md)); the pipeline sets it "
           "in the shear deck only", check=ON_OFF, config="material.tangential_damping", decks=SHEAR,
-          value=lambda c: "on" if _schema(c, "material", "tangential_damping") else "off"),
+          value=lambda c: "on" if _schema(c, "material", "tangential_damping") else "off", resume=True),
     Param("ke_block", "1e-8", "J", "consolidation (and re-consolidation) ends when KE < ke_block·nblocks "
           "(and t ≥ t_consol)", check="gt0", config="numerics.ke_block", decks=BOTH,
           value=_opt_num("numerics", "ke_block")),
@@ -347,39 +358,86 @@ PARAMS: list[Param] = [
           "the packing as made with `mu_pack`",
           check=(("0", "shear the packing as it is"), ("1", "re-consolidate it with this case's friction first")),
           config="numerics.reconsolidation.enabled", decks=SHEAR,
-          value=_recon("enabled", lambda x: int(bool(x)))),
+          value=_recon("enabled", lambda x: int(bool(x))), resume=True),
     Param("recon_min", "0.1", "s", "minimum re-consolidation time", check="ge0",
           config="numerics.reconsolidation.min_time", decks=SHEAR,
-          value=_recon("min_time", lambda x: _g(float(x)))),
+          value=_recon("min_time", lambda x: _g(float(x))), resume=True),
     Param("recon_max", "2.0", "s", "maximum re-consolidation time (it stops at KE < ke_tol or here)",
           allowed="> 0, ≥ recon_min", config="numerics.reconsolidation.max_time", decks=SHEAR,
-          value=_recon("max_time", lambda x: _g(float(x)))),
+          value=_recon("max_time", lambda x: _g(float(x))), resume=True),
     # ---- tangential rate_state (docs/commands/tangential_model_rate_state.md); ice-ice and ice-wall
     Param("tangential_shear", "${tangential_model}", "–", "tangential model of the shear; if it differs from "
           "the packing's (`rate_state` on a `rate_dependent` packing), shear.in first converts the packing "
           "(`lib/convert_pack.in`: positions, velocities and bodies kept, tangential springs start at zero)",
           allowed="a combination we build", doc_default="= `tangential_model`",
           config="friction_cases.<case>.law = rate_state", decks=SHEAR,
-          value=lambda c: "rate_state" if c.case_params["law"] == "rate_state" else None),
+          value=lambda c: "rate_state" if c.case_params["law"] == "rate_state" else None, resume=True),
     Param("rs_mu0", "0.872", "–", "`rate_state`: μ0 (Lishman et al. 2011)", config="friction_cases.<case>.mu0",
-          decks=SHEAR, value=_rs("mu0")),
+          decks=SHEAR, value=_rs("mu0"), resume=True),
     Param("rs_A", "0.310", "–", "`rate_state`: direct effect A (Lishman et al. 2011)",
-          config="friction_cases.<case>.A", decks=SHEAR, value=_rs("A")),
+          config="friction_cases.<case>.A", decks=SHEAR, value=_rs("A"), resume=True),
     Param("rs_B", "0.382", "–", "`rate_state`: evolution effect B (Lishman et al. 2011)",
-          config="friction_cases.<case>.B", decks=SHEAR, value=_rs("B")),
+          config="friction_cases.<case>.B", decks=SHEAR, value=_rs("B"), resume=True),
     Param("rs_V0", "1e-3", "m/s", "`rate_state`: reference speed V0", config="friction_cases.<case>.V0",
-          decks=SHEAR, value=_rs("V0")),
+          decks=SHEAR, value=_rs("V0"), resume=True),
     Param("rs_Dc", "1e-5", "m", "`rate_state`: critical slip Dc", config="friction_cases.<case>.Dc",
-          decks=SHEAR, value=_rs("Dc")),
+          decks=SHEAR, value=_rs("Dc"), resume=True),
     Param("rs_tc", "10", "s", "`rate_state`: critical slip time t_c (Lishman et al. 2013), law 1",
-          config="friction_cases.<case>.t_c", decks=SHEAR, value=_rs("t_c")),
+          config="friction_cases.<case>.t_c", decks=SHEAR, value=_rs("t_c"), resume=True),
     Param("rs_law", "1", "–", "`rate_state`: state evolution, 0 aging, 1 critical slip time",
-          config="friction_cases.<case>.evolution", decks=SHEAR, value=_rs("law")),
+          config="friction_cases.<case>.evolution", decks=SHEAR, value=_rs("law"), resume=True),
     Param("rs_mu_max", "5", "–", "`rate_state`: upper bound of μ", config="friction_cases.<case>.mu_max",
-          decks=SHEAR, value=_rs("mu_max")),
+          decks=SHEAR, value=_rs("mu_max"), resume=True),
     Param("rs_v_init", "1e-6", "m/s", "`rate_state`: floor of a new contact's first slip speed",
-          config="friction_cases.<case>.v_init_min", decks=SHEAR, value=_rs("v_init_min")),
+          config="friction_cases.<case>.v_init_min", decks=SHEAR, value=_rs("v_init_min"), resume=True),
 ]
+
+
+
+
+@dataclass(frozen=True)
+class Recorded:
+    """A value the records carry that is not a deck variable (no ``-var``): checks.sh reads it, as the flags
+    of a Param row say, from the template (``template``: ``${tdir}/info.in``) or it is the build key of the
+    running engine (``engine``)."""
+    name: str
+    source: str                  # "template" | "engine"
+    doc: str
+    pack: str = "match"          # as Param.pack
+    resume: bool = True          # as Param.resume
+
+
+RECORDED: list[Recorded] = [
+    Recorded("blk_a", "template", "block short side"),
+    Recorded("blk_b", "template", "block long side"),
+    Recorded("blk_d", "template", "sphere diameter"),
+    Recorded("blk_t", "template", "out-of-plane thickness"),
+    Recorded("blk_nsph", "template", "spheres per block"),
+    Recorded("blk_mass", "template", "block mass (read back by the shear's time-step check)", pack="record",
+             resume=False),
+    Recorded("engine_key", "engine", "build key of the engine (`ENGINE_KEY` next to the binary)"),
+]
+
+
+def records(params: list[Param] | None = None, recorded: list[Recorded] | None = None) -> dict[str, list[str]]:
+    """The names of the records, in row order (the deck variables, then the RECORDED values):
+
+    * ``pack_record``: what a packing writes to pack_vars.in (pack "match" or "record"),
+    * ``pack_match``: what its shear must have the same of,
+    * ``resume_match``: what a checkpoint writes to run_vars.in and its resume must have the same of,
+    * ``superquadric``: recorded and compared in all three only with superquadric templates,
+    * ``template``: the names read from the template's info.in.
+    """
+    params = PARAMS if params is None else params
+    recorded = RECORDED if recorded is None else recorded
+    plain = [p for p in params if not p.only] + recorded
+    return {
+        "pack_record": [r.name for r in plain if r.pack in ("match", "record")],
+        "pack_match": [r.name for r in plain if r.pack == "match"],
+        "resume_match": [r.name for r in plain if r.resume],
+        "superquadric": [p.name for p in params if p.only == "superquadric"],
+        "template": [r.name for r in recorded if r.source == "template"],
+    }
 
 
 def param(name: str, params: list[Param] | None = None) -> Param:

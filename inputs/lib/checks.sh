@@ -13,8 +13,9 @@
 # so a failed check ends the deck with one ERROR line and exit code 1 before anything is read,
 # written or run, and leaves no new files or directories behind. The messages are listed in
 # docs/decks.md ("Checks"). The allowed values of single variables (numbers > 0, >= 0, integers >= 1,
-# enumerated values and their messages) are generated from analysis/params.py (block below); the
-# checks that relate variables or read files are written here.
+# enumerated values and their messages) and the names the records hold (pack_vars.in, run_vars.in) are
+# generated from analysis/params.py (block below); the checks that relate variables or read files are
+# written here.
 set -u
 mode=$1 out=$2 deck=$3
 shift 3
@@ -80,6 +81,14 @@ allowed_hist_pairs='yes = also the block-pair histogram, no = sphere contacts on
 values_recon='0 1'
 allowed_recon='0 = shear the packing as it is, 1 = re-consolidate it with this case'"'"'s friction first'
 allowed_recon_min='a number >= 0'
+# the records: what a packing writes to pack_vars.in and what its shear must have the same of; what a
+# checkpoint writes to run_vars.in and its resume must have the same of (registry: pack, resume); with
+# superquadric templates also sq_vars (in all three); template_vars are read from tdir/info.in
+pack_record='size nres ratio tdir seed L H y_split ins_factor flange normal_model tangential_model lid_gap zwall blk_a blk_b blk_d blk_t blk_nsph blk_mass engine_key'
+pack_match='size nres ratio seed L H y_split ins_factor flange normal_model tangential_model lid_gap zwall blk_a blk_b blk_d blk_t blk_nsph engine_key'
+resume_match='size nres ratio seed L H y_split ins_factor flange sigma_n rho g dt zeta kn_pa kt_pa plastic_pa normal_model tangential_model energy lid_gap zwall pack_dir mu mu_slow mu_fast v_low v_high v_shear ts_dt hist_every t_vramp tdamp recon recon_min recon_max tangential_shear rs_mu0 rs_A rs_B rs_V0 rs_Dc rs_tc rs_law rs_mu_max rs_v_init blk_a blk_b blk_d blk_t blk_nsph engine_key'
+sq_vars=sq_rolling
+template_vars='blk_a blk_b blk_d blk_t blk_nsph blk_mass'
 # ---- END GENERATED ----
 
 # ---- output: the verdict include, in the deck's output directory ---------------------------
@@ -101,6 +110,10 @@ oneof() {  # oneof NAME: NAME is one of the words values_NAME (generated above),
 root=$(get root)
 lib=$root/inputs/lib
 recval() { awk -v k="$2" '$1=="variable" && $2==k {print $4; exit}' "$1"; }   # recval FILE NAME
+# template_values TDIR: v_NAME of each NAME of template_vars (generated above) from TDIR/info.in
+template_values() {
+  eval "$(awk -v names=" $template_vars " '$1=="variable" && index(names, " " $2 " ") {print "v_" $2 "=" $4}' "$1/info.in")"
+}
 # dt_stable MASS NSPH T SOURCE: dt within the pipeline's stability estimate (analysis/config.py
 # stable_dt, docs/pipeline.md "Cross-value checks" 1): dt <= dt_safety x dt_c, dt_c = 2/omega x
 # (sqrt(1+zeta^2) - zeta), omega = sqrt(k/m*), k = max(kn_pa, kt_pa) x thickness, m* = mass/spheres/2
@@ -211,15 +224,16 @@ if [ "$mode" = values ]; then
     # the record of this packing, in the staging folder <pack_dir>/.partial of this run (pack.in writes
     # its outputs there and lib/commit_pack.sh moves them, the record last, into <pack_dir> at the end)
     rm -rf "$outdir/.partial" && mkdir -p "$outdir/.partial" || fail "cannot make the staging folder $outdir/.partial"
+    # (the names: pack_record, generated above; a template value info.in lacks is left out)
+    template_values "$tdir"
+    v_engine_key=$key
+    # superquadric packings also record their contact moment model (it sets the restart's history layout)
+    SQV=; [ "$bm" = superquadric ] && SQV=$sq_vars
     {
       echo "# inputs/pack.in: what this packing was made with (inputs/shear.in compares; docs/decks.md)"
-      for n in size nres ratio tdir seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model; do
-        echo "variable pack_$n string $(get "$n")"
+      for n in $pack_record $SQV; do
+        x=$(get "$n"); [ -n "$x" ] && echo "variable pack_$n string $x"
       done
-      awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph|mass)$/ {print "variable pack_" $2 " string " $4}' "$tdir/info.in"
-      # superquadric packings also record their contact moment model (it sets the restart's history layout)
-      [ "$bm" = superquadric ] && echo "variable pack_sq_rolling string $(get sq_rolling)"
-      echo "variable pack_engine_key string $key"
     } > "$outdir/.partial/pack_vars.in"
   fi
   made=$(printf '%s' "$created" | tr ' ' ',')
@@ -241,20 +255,17 @@ same() {  # same A B: equal as numbers (1e-9 relative) when both are numbers, el
 for n in mu_slow mu_fast; do need "$n" ">=" 0 "a friction coefficient >= 0"; done
 pd=$(get pack_dir)
 rec=$pd/pack_vars.in
-eval "$(awk '$1=="variable" && $2 ~ /^blk_(a|b|d|t|nsph)$/ {print "v_" $2 "=" $4}' "$(get tdir)/info.in")"
-v_engine_key=$(get engine_key)
+template_values "$(get tdir)"
 SQV=
-[ "$(template_model "$(get tdir)")" = superquadric ] && SQV=sq_rolling
-for n in size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model \
-         blk_a blk_b blk_d blk_t blk_nsph engine_key $SQV; do
+[ "$(template_model "$(get tdir)")" = superquadric ] && SQV=$sq_vars
+# what the packing recorded and its shear must have the same of (pack_match, generated above)
+for n in $pack_match $SQV; do
   a=$(recval "$rec" "pack_$n") b=$(get "$n")
   same "$a" "$b" || fail "packing $pd was made with $n=$a, this shear has $n=$b (pack and shear must share size, template, seed, geometry, contact model and engine; see $rec)"
 done
-# the run variables a checkpoint must share to be continued (d_shear may grow; output cadence may change)
-RUNV="size nres ratio seed L H y_split ins_factor flange lid_gap zwall normal_model tangential_model blk_a blk_b blk_d
-      blk_t blk_nsph engine_key pack_dir mu mu_slow mu_fast v_low v_high v_shear dt sigma_n rho g zeta kn_pa kt_pa
-      plastic_pa tdamp energy ts_dt hist_every recon recon_min recon_max t_vramp tangential_shear rs_mu0 rs_A rs_B rs_V0
-      rs_Dc rs_tc rs_law rs_mu_max rs_v_init $SQV"
+# the run variables a checkpoint must share to be continued (resume_match, generated above; d_shear may
+# grow, the output cadence may change)
+RUNV="$resume_match $SQV"
 v_pack_dir=$(cd "$pd" && pwd -P)
 rd=$(get run_dir)
 rv=$rd/restart/run_vars.in

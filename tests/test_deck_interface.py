@@ -244,3 +244,40 @@ def test_dt_safety_is_given_only_when_it_is_not_the_decks_default():
     cfg["numerics"]["dt_safety"] = 0.3
     assert pack_vars(cfg, "small", 1, "T")["dt_safety"] == "0.3"
     assert param("dt_safety").default == "0.5"
+
+
+# ----------------------------------------------------------------------------- (d) the contact model, once
+CONTACT_USERS = ("inputs/lib/contact.in", "inputs/lib/walls.in", "inputs/lib/convert_pack.in")
+
+
+def test_the_contact_model_is_written_once():
+    """`model ... tangential ...` is spelled in lib/contact_model.in only; the pair style and the walls of
+    every deck of inputs/ (the lib files above) take ${contact_model}."""
+    spelled = [str(f.relative_to(ROOT)) for f in sorted((ROOT / "inputs/lib").glob("*.in"))
+               if re.search(r"^[^#]*\bmodel \$\{normal_model\}", f.read_text(), re.M)]
+    assert spelled == ["inputs/lib/contact_model.in"]
+    for f in CONTACT_USERS:
+        lines = [l for l in (ROOT / f).read_text().splitlines()
+                 if re.match(r"\s*(pair_style|fix\s+\S+\s+all\s+wall/gran)", l)]
+        assert lines and all("gran ${contact_model} " in l for l in lines), (f, lines)
+
+
+@pytest.mark.engine
+def test_contact_model_expands_to_the_words_of_before(liggghts, tmp_path):
+    """The engine reads ${contact_model} as the words the lines had before it (commit 5d2905e: `model
+    ${normal_model} tangential ${tangential_now} ${contact_extra}`) for a clump's empty contact_extra and a
+    superquadric's keywords, and takes tangential_now when the file is included (lib/convert_pack.in)."""
+    deck = tmp_path / "t.in"
+    lines = []
+    for extra in ("", "rolling_friction face surface superquadric"):
+        lines += ["variable normal_model string evp", f'variable contact_extra string "{extra}"']
+        for tm in ("rate_dependent", "rate_state"):
+            lines += [f"variable tangential_now string {tm}", f"include {ROOT}/inputs/lib/contact_model.in",
+                      'print "<${contact_model}>"']
+    deck.write_text("\n".join(lines) + "\n")
+    out = subprocess.run([str(liggghts), "-in", str(deck), "-log", "none"], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=60).stdout
+    got = [l[1:-1].split() for l in out.splitlines() if l.startswith("<")]
+    want = [f"model evp tangential {tm} {extra}".split() for extra in ("", "rolling_friction face surface superquadric")
+            for tm in ("rate_dependent", "rate_state")]
+    assert got == want, out[-2000:]

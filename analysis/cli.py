@@ -58,7 +58,7 @@ def cmd_run(a) -> int:
 def cmd_run_tables(a) -> int:
     from .tables import run_tables
 
-    run_tables(a.rundir, a.case, a.size, a.seed, _cfg(a.config), a.outdir, tdir=a.tdir, pack_dir=a.pack_dir)
+    run_tables(a.rundir, a.case, a.size, a.seed, _cfg(a.config), a.outdir)
     return 0
 
 
@@ -239,12 +239,11 @@ def main(argv=None) -> int:
     s.add_argument("--dir-var", default="outdir", help="deck variable that names the run folder")
     s.set_defaults(func=cmd_run)
 
-    s = sub.add_parser("run-tables", help="per-run tidy tables and metrics")
+    s = sub.add_parser("run-tables", help="per-run tidy tables and metrics (dt, g, template, packing and thickness: "
+                                          "the run's run_state.json)")
     for k in ("rundir", "case", "size", "config", "outdir"):
         s.add_argument(f"--{k}", required=True)
     s.add_argument("--seed", type=int, required=True)
-    s.add_argument("--tdir", default=None, help="template folder (info.in: block mass) for the gravity term")
-    s.add_argument("--pack-dir", default=None, help="packing folder (pack_info.csv: lid load) for the lid work")
     s.set_defaults(func=cmd_run_tables)
 
     s = sub.add_parser("aggregate", help="concatenate per-run tables")

@@ -168,21 +168,44 @@ HIST_SOURCES = {"pairs": "histogram_pairs", "contacts": "histogram"}   # source 
 SOURCE_LABELS = {"pairs": "block pairs", "contacts": "sphere contacts"}
 
 
-def run_thickness(tdir: Path | None, pack_dir: Path | None, configured: float | None = None) -> float:
+def run_state(rundir: Path) -> dict:
+    """What a shear run was run with, from its ``run_state.json`` (written by ``iceshear run``,
+    :func:`analysis.jobs.run_deck`: the deck variables the pipeline gave it): ``dt`` [s], ``g`` [m/s2]
+    (a variable the pipeline left out has the deck's default, analysis/params.py), ``tdir`` and
+    ``pack_dir`` (the template and the packing folders: block mass, thickness, lid load), and
+    ``thickness`` [m] (:func:`run_thickness` of those folders)."""
+    import json
+
+    from .params import param
+
+    f = Path(rundir) / "run_state.json"
+    if not f.is_file():
+        raise FileNotFoundError(f"{f} missing: the run's dt, g and template are read from it (written by "
+                                "`iceshear run` when the pipeline starts the shear); run the shear with the pipeline")
+    v = json.loads(f.read_text()).get("variables", {})
+    missing = [k for k in ("tdir", "pack_dir") if not v.get(k)]
+    if missing:
+        raise ValueError(f"{f}: no {' and '.join(missing)} among its variables (the shear's template and packing "
+                         "folders, analysis.jobs.shear_vars); rerun the shear with the pipeline")
+    out = {k: float(v.get(k, param(k).default)) for k in ("dt", "g")}
+    out["tdir"], out["pack_dir"] = Path(v["tdir"]), Path(v["pack_dir"])
+    out["thickness"] = run_thickness(out["tdir"], out["pack_dir"])
+    return out
+
+
+def run_thickness(tdir: Path, pack_dir: Path) -> float:
     """The run's out-of-plane thickness t [m]: the template's info.in ``blk_t`` (what the decks used),
-    else the packing's pack_info.csv, else the configured value (block_geometry of config)."""
+    else the packing's pack_info.csv."""
     from .units import thickness_from_info, thickness_from_pack_info
 
     t = None
-    if tdir is not None and (Path(tdir) / "info.in").exists():
+    if (Path(tdir) / "info.in").exists():
         t = thickness_from_info(read_deck_info(Path(tdir) / "info.in"))
-    if t is None and pack_dir is not None:
-        t = thickness_from_pack_info(Path(pack_dir) / "pack_info.csv")
-    if t is None and configured:
-        t = float(configured)
     if t is None:
-        raise ValueError("out-of-plane thickness unknown: no info.in (blk_t) in the template folder, no "
-                         "pack_info.csv, no 'thickness' in the run-tables config")
+        t = thickness_from_pack_info(Path(pack_dir) / "pack_info.csv")
+    if t is None:
+        raise ValueError(f"out-of-plane thickness unknown: no blk_t in {Path(tdir) / 'info.in'} (the template "
+                         f"the run names) nor in {Path(pack_dir) / 'pack_info.csv'} (its packing)")
     return t
 
 
@@ -282,15 +305,14 @@ def run_diagnostics(ts: pd.DataFrame, window: dict, block: dict | None, diag: di
 
 
 # ----------------------------------------------------------------------------- per run
-def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict, outdir: str | Path,
-               tdir: str | Path | None = None, pack_dir: str | Path | None = None) -> dict:
+def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict, outdir: str | Path) -> dict:
     """Tidy tables of one shear run: force.csv, histogram.csv, budget.csv, run_metrics.json.
 
-    ``config`` needs ``analysis`` and, for the gravity term, ``gravity`` [m/s2] and ``dt`` [s]; optional
-    ``thickness`` [m] (fallback when the template's info.in is not given), ``block`` (block_sizes.<size>,
-    for the bump spacing) and ``snapshot_tolerance`` [m] (window edges vs histogram snapshots).
-    Forces meant for comparison are per metre of thickness (``*_per_m``, N/m); histograms in the
-    tidy table are per metre (log10 F in N/m, energies J/m) with ``source`` and ``window`` columns.
+    What the run was run with (time step, gravity, template, packing, thickness) is read from its
+    run_state.json (:func:`run_state`). ``config`` needs ``analysis``; optional ``block``
+    (block_sizes.<size>, for the bump spacing) and ``snapshot_tolerance`` [m] (window edges vs histogram
+    snapshots). Forces meant for comparison are per metre of thickness (``*_per_m``, N/m); histograms in
+    the tidy table are per metre (log10 F in N/m, energies J/m) with ``source`` and ``window`` columns.
     """
     from .config import diagnostics_spec, findings_spec
     from .units import force_per_metre
@@ -298,11 +320,10 @@ def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict
     rundir, outdir = Path(rundir), Path(outdir)
     an = config["analysis"]
     spec = findings_spec({"analysis": an})
+    state = run_state(rundir)
     ts = read_timeseries(rundir / "timeseries.csv")
-    ts, ext_notes = add_external_work(ts, rundir, Path(tdir) if tdir else None, Path(pack_dir) if pack_dir else None,
-                                      float(config.get("gravity", 0.0)), float(config.get("dt", 0.0)))
-    thickness = run_thickness(Path(tdir) if tdir else None, Path(pack_dir) if pack_dir else None,
-                              config.get("thickness"))
+    ts, ext_notes = add_external_work(ts, rundir, state["tdir"], state["pack_dir"], state["g"], state["dt"])
+    thickness = state["thickness"]
     ids = {"case": case, "size": size, "seed": int(seed)}
 
     force = ts[[c for c in FORCE_COLUMNS if c in ts.columns]].copy()

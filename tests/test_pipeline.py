@@ -129,8 +129,16 @@ def synthetic_run(rundir: Path, case: str, seed: int, rng) -> None:
     forces scale with the case's friction, ratedep has a sawtooth, ratedep and mu0.7 have
     two clouds in the steady window; every case has a start-up blob at (log v, log F) = (-0.5, 2.5)
     that only the window snapshot hist/histogram.40000.csv (d = 4 mm) holds; block-pair file = the
-    sphere-contact file; stick/slip columns split the paper measure at log v = -3."""
+    sphere-contact file; stick/slip columns split the paper measure at log v = -3. Its run_state.json
+    names a template folder whose info.in holds only the thickness (0.0267 m) and a packing folder
+    without pack_info.csv, so the budget has no lid-work and no gravity term."""
     rundir.mkdir(parents=True)
+    tdir, pack = rundir.parent / "template", rundir.parent / "pack"
+    tdir.mkdir(exist_ok=True)
+    pack.mkdir(exist_ok=True)
+    (tdir / "info.in").write_text("variable blk_t equal 0.0267     # out-of-plane thickness [m]\n")
+    (rundir / "run_state.json").write_text(json.dumps({"deck": "inputs/shear.in", "variables": {
+        "dt": "5e-06", "g": "9.81", "tdir": str(tdir), "pack_dir": str(pack)}}))
     n = 3001
     t = np.linspace(0, 3, n)
     d = 0.02 * t
@@ -200,8 +208,8 @@ def test_analysis_chain_on_synthetic_runs(tmp_path):
         synthetic_run(rd, case, 1, rng)
         out = tmp_path / "tables" / "runs" / "large" / "seed1" / case
         assert cli.main(["run-tables", "--rundir", str(rd), "--case", case, "--size", "large", "--seed", "1",
-                         "--config", json.dumps({"analysis": cfg["analysis"], "thickness": 0.0267,
-                                                 "block": cfg["block_sizes"]["large"]}), "--outdir", str(out)]) == 0
+                         "--config", json.dumps({"analysis": cfg["analysis"], "block": cfg["block_sizes"]["large"]}),
+                         "--outdir", str(out)]) == 0
         dirs.append(str(out))
     assert cli.main(["aggregate", "--outdir", str(tmp_path / "tables"), *dirs]) == 0
     assert cli.main(["figures", "--config", cfgjson, "--tables", str(tmp_path / "tables"),
@@ -378,3 +386,23 @@ def test_snakemake_lint_has_only_the_answered_lint():
     p = subprocess.run([str(SNAKEMAKE), "--lint"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     kinds = {ln.strip() for ln in (p.stdout + p.stderr).splitlines() if ln.startswith("    * ")}
     assert kinds <= {"* Specify a conda environment or container for each rule.:"}, kinds
+
+
+def test_run_tables_take_dt_g_and_thickness_from_the_runs_run_state(tmp_path):
+    """analysis.tables.run_state: dt and g are the variables the shear was given (a left-out one: the deck
+    default of analysis/params.py), the thickness the template's blk_t, else its packing's pack_info.csv;
+    without run_state.json the message says where it comes from."""
+    from analysis.tables import run_state
+
+    run, tdir, pack = tmp_path / "run", tmp_path / "tmpl", tmp_path / "pack"
+    for d in (run, tdir, pack):
+        d.mkdir()
+    with pytest.raises(FileNotFoundError, match="run_state.json missing.*run the shear with the pipeline"):
+        run_state(run)
+    (run / "run_state.json").write_text(json.dumps({"variables": {"dt": "2.5e-06", "tdir": str(tdir),
+                                                                  "pack_dir": str(pack)}}))
+    (pack / "pack_info.csv").write_text("blk_t,F_lid\n0.02,1.0\n")
+    st = run_state(run)
+    assert (st["dt"], st["g"], st["thickness"]) == (2.5e-6, 9.81, 0.02) and st["tdir"] == tdir
+    (tdir / "info.in").write_text("variable blk_t equal 0.0133     # out-of-plane thickness [m]\n")
+    assert run_state(run)["thickness"] == 0.0133

@@ -15,8 +15,6 @@ rule run_tables:
         rundir=lambda wc, input: str(Path(input.shear).parent),
         outdir=lambda wc, output: str(Path(output.metrics).parent),
         cfg=lambda wc: json.dumps(run_tables_config(wc.size)),
-        tdir=lambda wc, input: str(Path(input.tin).parent),
-        pack_dir=lambda wc, input: str(Path(input.pack).parent),
     log:
         f"{RES}/logs/tables/{RUN}.log",
     resources:
@@ -24,8 +22,7 @@ rule run_tables:
         mem_mb=res("run_tables", "mem_mb"),
     shell:
         "{params.py} -m analysis.cli run-tables --rundir {params.rundir} --case {wildcards.case} --size {wildcards.size} "
-        "--seed {wildcards.seed} --config {params.cfg:q} --outdir {params.outdir} --tdir {params.tdir} "
-        "--pack-dir {params.pack_dir} > {log} 2>&1"
+        "--seed {wildcards.seed} --config {params.cfg:q} --outdir {params.outdir} > {log} 2>&1"
 
 
 rule aggregate:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from analysis.config import (ConfigError, block_blockiness, block_geometry, block_layout, block_model,
+from analysis.config import (ConfigError, block_blockiness, block_layout, block_model,
                              block_orientations, check_config, engine_binary, resolve_auto_dt, size_dt,
                              specimen_selection)
 from analysis.dt_convergence import factor_label
@@ -78,12 +78,10 @@ def engine_tree(folder):
     return sorted(str(p) for p in Path(folder).rglob("*") if p.is_file())
 
 
-def run_tables_config(size, dt=None):
-    """The run-tables job's config of a block size: analysis, gravity, the shear's time step (``dt`` [s],
-    default the size's: the dump steps become times with it), thickness, block, snapshot tolerance."""
-    return {"analysis": config["analysis"], "gravity": config["material"]["gravity"],
-            "dt": config["block_sizes"][size]["dt"] if dt is None else dt,
-            "thickness": block_geometry(config, size)["t"],
+def run_tables_config(size):
+    """The run-tables job's config of a block size: analysis, block, snapshot tolerance (the run's time
+    step, gravity, template, packing and thickness: its run_state.json, analysis.tables.run_state)."""
+    return {"analysis": config["analysis"],
             "block": config["block_sizes"][size],
             # a window edge matches a histogram snapshot within half a histogram interval
             "snapshot_tolerance": 0.5 * config["numerics"]["histogram_interval"]

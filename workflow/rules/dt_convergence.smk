@@ -32,8 +32,6 @@ use rule run_tables as run_tables_dt with:
         metrics=f"{DTX}/tables/runs/{RUN}/run_metrics.json",
         force=f"{DTX}/tables/runs/{RUN}/force.csv",
         budget=f"{DTX}/tables/runs/{RUN}/budget.csv",
-    params:
-        cfg=lambda wc: json.dumps(run_tables_config(wc.size, dt=dt_shear(wc))),
     log:
         f"{DTX}/logs/tables/{RUN}.log",
 

@@ -9,7 +9,10 @@ documentation. From this table are generated (``tools/make_deck_interface.py``, 
 * the names ``inputs/lib/checks.in`` passes to ``checks.sh``,
 * the allowed values of ``inputs/lib/checks.sh`` (the numbers > 0, >= 0, integers >= 1 and the
   enumerated values, with the text of their error messages),
-* the variables table of ``docs/decks.md``,
+* the names of the records in ``checks.sh``: what a packing records (``pack_vars.in``) and its shear
+  must have the same of (``pack``), what a checkpoint records (``run_vars.in``) and its resume must have
+  the same of (``resume``); :data:`RECORDED` adds the recorded values that are not deck variables,
+* the variables table and the records table of ``docs/decks.md``,
 
 and ``analysis.jobs.pack_vars``/``shear_vars`` are a loop over it (:func:`deck_vars`). A new deck
 variable is one row; its checks and docs follow. Checks that relate variables or read files (seed

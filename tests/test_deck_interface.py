@@ -95,9 +95,9 @@ def _copy_repo(tmp_path: Path) -> Path:
 
 NEW_ROWS = [
     Param("foo_len", "0.25", "m", "a new length of the box", check="gt0", config="box.foo_len", decks=BOTH,
-          value=lambda c: "0.25"),
+          value=lambda c: "0.25", pack="match", resume=True),
     Param("foo_mode", "sharp", "–", "a new switch of the shear", check=(("sharp", "a sharp one"), ("soft", "a soft one")),
-          decks=SHEAR, value=lambda c: "soft"),
+          decks=SHEAR, value=lambda c: "soft", resume=True),
 ]
 
 
@@ -111,10 +111,12 @@ def _values(root: Path, params: list[Param], deck: str, **over) -> list[str]:
     return [f"{k}={x}" for k, x in v.items()]
 
 
-def _checks_sh(root: Path, params: list[Param], deck: str = "pack", **over) -> str:
-    """Run the values stage of checks.sh; the verdict include it wrote (ERROR line or pass)."""
-    out = root / "check" / ".deck_check.in"
-    subprocess.run(["/bin/sh", str(root / "inputs/lib/checks.sh"), "values", str(out), deck,
+def _checks_sh(root: Path, params: list[Param], deck: str = "pack", stage: str = "values", check_dir: str = "check",
+               **over) -> str:
+    """Run a stage of checks.sh (values | match) as checks.in does; the verdict include it wrote (ERROR
+    line or pass). The values stage of the pack deck writes the record <check_dir>/.partial/pack_vars.in."""
+    out = root / check_dir / ".deck_check.in"
+    subprocess.run(["/bin/sh", str(root / "inputs/lib/checks.sh"), stage, str(out), deck,
                     *_values(root, params, deck, **over)], check=True, timeout=60)
     return out.read_text()
 
@@ -144,7 +146,7 @@ def test_a_new_row_reaches_the_decks_the_checks_and_the_docs(tmp_path):
             assert [w for w in new.replace("&\n", " ").split() if "foo_" not in w] == now.replace("&\n", " ").split()
         else:                                # the rows' own lines, and their names in the lists
             lines = [l for l in new.splitlines() if not re.match(r"(variable foo_|allowed_foo_|values_foo_|\| `foo_)", l)]
-            assert [re.sub(r" foo_\w+(?=')", "", l) for l in lines] == now.splitlines(), path
+            assert [re.sub(r" foo_\w+", "", l) for l in lines] == now.splitlines(), path
 
     # the generated checks run: defaults pass, a bad value of a new row is refused with its message
     assert "ERROR" not in _checks_sh(root, params)
@@ -156,6 +158,58 @@ def test_a_new_row_reaches_the_decks_the_checks_and_the_docs(tmp_path):
     ctx = Ctx(yaml.safe_load((ROOT / "config.yaml").read_text()), "small", 1, "t", case="ratedep", pack_dir="p")
     assert deck_vars("pack", ctx, params)["foo_len"] == "0.25" and "foo_mode" not in deck_vars("pack", ctx, params)
     assert deck_vars("shear", ctx, params)["foo_mode"] == "soft"
+
+
+def _words(text: str, name: str) -> list[str]:
+    """The words of the generated list NAME='...' of checks.sh."""
+    return re.search(rf"^{name}='?([^'\n]*)'?$", text, re.M).group(1).split()
+
+
+def test_a_new_row_reaches_the_records_of_packings_and_checkpoints(tmp_path):
+    """The rows' pack/resume flags reach the lists checks.sh records and compares, and the docs' Records
+    table; then checks.sh, run as the decks run it: a packing records foo_len, a shear with another foo_len
+    is refused; the checkpoint records foo_len and foo_mode, a resume with another foo_mode is refused."""
+    root = _copy_repo(tmp_path)
+    params = PARAMS + NEW_ROWS
+    assert MK.main([], root=root, params=params) == 0
+    sh = (root / "inputs/lib/checks.sh").read_text()
+    before = (ROOT / "inputs/lib/checks.sh").read_text()
+    added = {"pack_record": ["foo_len"], "pack_match": ["foo_len"], "resume_match": ["foo_len", "foo_mode"]}
+    for name, new in added.items():
+        got, old = _words(sh, name), _words(before, name)
+        assert set(got) - set(old) == set(new) and [w for w in got if w not in new] == old, name
+    docs = (root / "docs/decks.md").read_text()
+    pack_row = next(l for l in docs.splitlines() if l.startswith("| `<pack_dir>/pack_vars.in`"))
+    run_row = next(l for l in docs.splitlines() if l.startswith("| `<run_dir>/restart/run_vars.in`"))
+    assert " foo_len " in pack_row and "foo_mode" not in pack_row
+    assert " foo_len " in run_row and " foo_mode " in run_row
+
+    # the packing's record (pack.in's values stage writes it; lib/commit_pack.sh moves it into pack_dir)
+    assert "ERROR" not in _checks_sh(root, params, check_dir="pack")
+    (root / "pack/.partial/pack_vars.in").rename(root / "pack/pack_vars.in")
+    rec = (root / "pack/pack_vars.in").read_text()
+    assert "variable pack_foo_len string 0.25\n" in rec and "pack_foo_mode" not in rec
+    key = re.search(r"^variable pack_engine_key string (\S+)$", rec, re.M).group(1)
+    shear = dict(deck="shear", stage="match", check_dir="run", mu_slow="0.4", mu_fast="0.4", engine_key=key)
+    msg = _checks_sh(root, params, **shear, foo_len="0.3")
+    assert f'print "ERROR: packing {root}/pack was made with foo_len=0.25, this shear has foo_len=0.3 (' in msg
+    # a shear that matches starts its checkpoint record
+    assert "ERROR" not in _checks_sh(root, params, **shear)
+    run_vars = (root / "run/restart/run_vars.in").read_text()
+    assert "variable run_foo_len string 0.25\n" in run_vars and "variable run_foo_mode string sharp\n" in run_vars
+    # its resume must have the same foo_mode
+    (root / "run/restart/resume.in").write_text("variable resume_flag equal 1\n")
+    msg = _checks_sh(root, params, **shear, foo_mode="soft")
+    assert (f'print "ERROR: checkpoint {root}/run/restart was written with foo_mode=sharp, this run has foo_mode=soft: '
+            "refusing to continue it") in msg
+    assert "ERROR" not in _checks_sh(root, params, **shear)
+
+
+def test_a_recorded_row_must_be_passed_to_the_checks():
+    """A row recorded in pack_vars.in / run_vars.in that checks.sh is not given is refused by the generator."""
+    bad = Param("foo_x", None, "–", "defined elsewhere", where="lib/friction_<mu>.in", resume=True)
+    with pytest.raises(ValueError, match="foo_x: recorded .* not passed to checks.sh"):
+        MK.checks_sh_block(PARAMS + [bad])
 
 
 def test_the_committed_checks_keep_their_messages(tmp_path):

@@ -6,7 +6,7 @@ Tiers (pytest.ini declares them; the Makefile selects them):
   slow       longer engine checks
   campaign   runs the Snakemake DAG end to end
   slurm      runs the CI campaign through a single-node SLURM cluster it starts (tests/test_slurm.py)
-`analysis` and `liggghts` are imported from the installed package (pip install -e .); the helper
+`analysis` and `iceshear_engine` are imported from the installed package (pip install -e .); the helper
 module tests/liggghts_run.py is found through pytest.ini's `pythonpath`.
 """
 from pathlib import Path

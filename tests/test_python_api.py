@@ -1,4 +1,5 @@
-"""The `liggghts` Python module: run a tiny deck in-process and read back computes and fixes."""
+"""The `iceshear_engine` Python module (our wrapper over libliggghts.so): run a tiny deck in-process and
+read back computes and fixes. It is not called `liggghts`, the name of LIGGGHTS' own Python module."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ pytestmark = pytest.mark.engine
 # may be initialised only once per process.
 SCRIPT = textwrap.dedent("""
     import math, sys
-    from liggghts import lammps, run_until_below, STYLE_GLOBAL, TYPE_SCALAR, TYPE_VECTOR
+    from iceshear_engine import lammps, run_until_below, STYLE_GLOBAL, TYPE_SCALAR, TYPE_VECTOR
     lmp = lammps(cmdargs=["-log", "none", "-screen", "none"])
     for line in '''
     units si
@@ -93,8 +94,19 @@ def test_run_tiny_deck_in_process_and_read_back(tmp_path):
 
 
 def test_missing_library_is_a_clear_error(tmp_path):
-    code = "from liggghts import lammps\ntry:\n  lammps()\nexcept FileNotFoundError as e:\n  print('ERR', e)\n"
+    code = "from iceshear_engine import lammps\ntry:\n  lammps()\nexcept FileNotFoundError as e:\n  print('ERR', e)\n"
     env = {"ICESHEAR_LIBLIGGGHTS": str(tmp_path / "nope.so"), "PATH": "/usr/bin:/bin"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO,
                          env={**env, "PYTHONPATH": str(REPO / "engine" / "python")})
     assert "ERR" in out.stdout and "make engine" in out.stdout
+
+
+def test_the_package_installs_no_module_named_liggghts():
+    """`import liggghts` is LIGGGHTS' own module (or nothing), never our wrapper; the wrapper and the
+    console script come from the installed package."""
+    code = ("import importlib.util as u, iceshear_engine, analysis.cli\n"
+            "s = u.find_spec('liggghts')\n"
+            "print(s.origin if s else None, iceshear_engine.__file__)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd="/", check=True).stdout.split()
+    assert out[0] == "None" or not out[0].startswith(str(REPO)), out
+    assert out[1] == str(REPO / "engine/python/iceshear_engine/__init__.py")

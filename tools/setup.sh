@@ -61,7 +61,7 @@ if [ ! -x .venv/bin/python ] || [ "$(cat .venv/.req-hash 2>/dev/null)" != "$req_
   "$PY" -m venv .venv
   .venv/bin/pip install -q --upgrade pip >/dev/null
   .venv/bin/pip install -q -r requirements.txt
-  # analysis/ and engine/python/liggghts as the installed package `iceshear` (console script `iceshear`)
+  # analysis/ and engine/python/iceshear_engine as the installed package `iceshear` (console script `iceshear`)
   .venv/bin/pip install -q --no-deps -e .
   echo "$req_hash" > .venv/.req-hash
 fi

@@ -1,10 +1,11 @@
-"""Python interface to our LIGGGHTS build, shaped like LAMMPS' own ``lammps`` class.
+"""Python interface to our LIGGGHTS build, shaped like LAMMPS' own ``lammps`` class (named
+``iceshear_engine``, not ``liggghts``: that is LIGGGHTS' own Python module).
 
 LIGGGHTS 3.8.0's ``library.h`` is the 2013-era LAMMPS C API (``lammps_open_no_mpi``,
 ``lammps_command``, ``lammps_extract_*``, ``lammps_gather_atoms``...). PyPI's ``lammps``
 package targets a much newer C API, so this small ctypes module is what we use instead.
 
-    from liggghts import lammps
+    from iceshear_engine import lammps
     lmp = lammps(cmdargs=["-log", "none", "-var", "seed", "1"])
     lmp.file("inputs/pack.in")
     ke = lmp.extract_compute("ke", STYLE_GLOBAL, TYPE_SCALAR)

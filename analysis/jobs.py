@@ -111,11 +111,6 @@ def run_deck(engine: str, deck: str, rundir: str | Path, variables: dict, marker
 
 
 # ----------------------------------------------------------------------------- deck variables
-def template_name(config: dict, size: str) -> str:
-    b = config["block_sizes"][size]
-    return f"{size}_n{b['resolution']}_r{b['ratio']:g}"
-
-
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
     """Variables of inputs/pack.in: the rows of analysis/params.py the pipeline gives the packing."""
     from .params import Ctx, deck_vars

@@ -16,8 +16,8 @@ ramp, dumps, checkpoints, progress, histogram writes) grows by T, so each happen
 displacement. The packing and the re-consolidation before the shear do not depend on the shear speed:
 their times (settle_time, reconsolidation min/max) grow with the lengths, s_L s_b, which is more than the
 sqrt(s_L s_b) of a fall under gravity, so a bigger pile has at least the paper's time to come to rest.
-The time step is ``dt: auto`` (analysis.config.size_dt); dt_c grows by s_b (:func:`dt_c_factor`), so a
-shear takes T / s_b = s_L / s_v times the paper's steps. The time-series interval stays 1 ms (the schema's
+The time step is ``dt: auto`` (analysis.config.size_dt); dt_c grows by s_b (m*/k = rho w h / (2 n_sph E)
+grows by s_b^2, analysis.config.stable_dt), so a shear takes T / s_b = s_L / s_v times the paper's steps. The time-series interval stays 1 ms (the schema's
 1 kHz floor): more samples per metre at bigger T, never fewer.
 
 The rest criterion (KE per block, deck variable ke_block) keeps the rms speed of a block at rest the
@@ -57,28 +57,11 @@ def time_factor(block: float, box: float, speed: float) -> float:
     return _check_factor("block", block) * _check_factor("box", box) / _check_factor("speed", speed)
 
 
-def dt_c_factor(block: float) -> float:
-    """Factor of the contact's critical step when every length of a block grows by ``block``, thickness
-    convention t = sphere diameter (box.thickness 0) or t scaled: m*/k = rho w h / (2 n_sph E) grows by
-    block^2 (analysis/config.stable_dt; E in Pa per unit thickness), dt_c ~ sqrt(m*/k) by ``block``."""
-    return _check_factor("block", block)
-
-
-def step_factor(block: float, box: float, speed: float) -> float:
-    """Factor of the number of time steps of a run: duration factor / dt factor = box / speed."""
-    return time_factor(block, box, speed) / dt_c_factor(block)
-
-
 def sigma_n_factor(block: float, box: float, rule: str) -> float:
     """Factor of the lid pressure: ``constant`` 1; ``lithostatic`` the factor of rho g H (box x block)."""
     if rule not in LOAD_RULES:
         raise ValueError(f"load rule {rule!r} is not allowed; allowed: one of {list(LOAD_RULES)}")
     return 1.0 if rule == "constant" else _check_factor("block", block) * _check_factor("box", box)
-
-
-def lid_share(sigma_n: float, density: float, gravity: float, height: float) -> float:
-    """Lid's share of the vertical stress at the shear plane (mid-height): sigma_n / (sigma_n + rho g H/2)."""
-    return sigma_n / (sigma_n + density * gravity * height / 2.0)
 
 
 def force_bin_shift(block: float, stress: float) -> int:

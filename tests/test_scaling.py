@@ -37,7 +37,7 @@ def test_dt_c_grows_with_the_block_factor(s):
     b = base()
     scaled = merge_configs(b, SC.scaled_config(b, block=s))
     ratio = stable_dt(scaled, "large")["dt_c"] / stable_dt(b, "large")["dt_c"]
-    assert ratio == pytest.approx(SC.dt_c_factor(s), rel=1e-12) and ratio == pytest.approx(s, rel=1e-12)
+    assert ratio == pytest.approx(s, rel=1e-12)
 
 
 def test_dt_auto_is_the_fraction_of_dt_c_and_gives_the_campaign_step():
@@ -70,7 +70,6 @@ def test_step_count_of_a_scaled_shear(block, box, speed, steps):
     cfg = merge_configs(b, SC.scaled_config(b, block=block, box=box, speed=speed))
     ref = SC.run_cost(merge_configs(b, {"block_sizes": {"large": {"dt": "auto"}}}), "large")
     got = SC.run_cost(cfg, "large")
-    assert SC.step_factor(block, box, speed) == pytest.approx(steps, rel=1e-12)
     assert got["steps"] / ref["steps"] == pytest.approx(steps, rel=1e-12)
     assert got["shear_time"] / ref["shear_time"] == pytest.approx(SC.time_factor(block, box, speed), rel=1e-12)
 
@@ -85,13 +84,15 @@ def test_block_count_of_the_box_series():
 
 
 def test_lithostatic_load_keeps_the_lid_share_constant_load_does_not():
+    # the lid's share of the vertical stress at the shear plane (mid-height): sigma_n / (sigma_n + rho g H/2)
     rho, g, H, sn = 917.0, 9.81, 0.4, 5760.0
-    share = SC.lid_share(sn, rho, g, H)
-    assert share == pytest.approx(5760.0 / (5760.0 + 917.0 * 9.81 * 0.2), rel=1e-15)   # 0.762
+    def lid_share(sigma_n, height):
+        return sigma_n / (sigma_n + rho * g * height / 2.0)
+    share = lid_share(sn, H)      # 0.762
     for s in (5.0, 25.0):
-        assert SC.lid_share(sn * SC.sigma_n_factor(s, 1, "lithostatic"), rho, g, H * s) == pytest.approx(share, rel=1e-12)
+        assert lid_share(sn * SC.sigma_n_factor(s, 1, "lithostatic"), H * s) == pytest.approx(share, rel=1e-12)
         # constant sigma_n: the weight takes over, share -> sn / (sn + rho g H s / 2)
-        assert SC.lid_share(sn * SC.sigma_n_factor(s, 1, "constant"), rho, g, H * s) == pytest.approx(
+        assert lid_share(sn * SC.sigma_n_factor(s, 1, "constant"), H * s) == pytest.approx(
             5760.0 / (5760.0 + 917.0 * 9.81 * 0.2 * s), rel=1e-12)
     assert SC.sigma_n_factor(1, 2, "lithostatic") == 2.0 and SC.sigma_n_factor(5, 2, "lithostatic") == 10.0
 

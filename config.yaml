@@ -129,7 +129,7 @@ analysis:
     rebin: 2                   # [-] the verdict is asked again on bins this many times wider
     low_speed: 1.0e-3          # [m/s] the paper's "low-speed" band: energy share below this speed
   fig5_window: [0.004, null]   # [m] shear displacement window of Fig. 5 and finding 3 (null = end of run):
-                               #   leaves out the start-up collapse (0.2 s at 0.02 m/s; notes/fig5-diagnostics.md)
+                               #   leaves out the start-up collapse (0.2 s at 0.02 m/s; docs/measured/fig5-diagnostics.md)
   bootstrap:                   # 95 % intervals over seeds of each finding's metric (analysis/stats.py)
     n_resamples: 10000         # [-]
     level: 0.95                # [-]

@@ -88,9 +88,14 @@ def test_pipeline_md_rule_table_is_the_rule_files():
         assert sorted(doc) == sorted(have), f"docs/pipeline.md's row of {f} names the rules {doc}; the file has {have}"
 
 
+OWNED_ELSEWHERE = ("tests/test_rate_state_dt.py", "tests/decks/spring_slider.in")
+
+
 def test_no_doc_or_config_cites_a_file_outside_the_repository():
-    files = [f for f in tracked() if f.endswith((".md", ".yaml", ".in", ".py", ".sh", ".smk"))
-             and not f.startswith(("src_", "tests/decks/")) and f not in ("tests/test_rate_state_dt.py",)]
+    # OWNED_ELSEWHERE: files being edited by others that still cite the shared note rate-state-dt (now
+    # docs/measured/rate-state-dt/); drop them from the list when they are changed
+    files = [f for f in tracked() if f.endswith((".md", ".yaml", ".in", ".py", ".sh", ".smk", ".h", ".cpp"))
+             and f not in OWNED_ELSEWHERE]
     outside = re.compile(re.escape("../" + "shared/") + "|(?<![\\w/])" + re.escape("notes/" + "fig5"))
     bad = [f for f in files if outside.search((ROOT / f).read_text(errors="replace"))]
     assert not bad, f"cite files outside the repository (bring them into docs/measured/ or drop the citation): {bad}"

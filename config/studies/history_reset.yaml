@@ -1,5 +1,5 @@
 # What the reset of a parted pair's history (issue 27, section 2) does to the campaign's findings:
-# the campaign's large-block specimens of 4 seeds, all five cases, made and sheared once at the commit
+# the campaign's large-block specimens of seeds 1 and 2 (the campaign's own; seed 2 at mu = 0.7 jammed), all five cases, made and sheared once at the commit
 # before the reset (af7c740) and once after it, each in its own checkout; tools/compare_runs.py then
 # puts each run's metrics (mean force, sawtooth, stored energy, books) side by side and calls a run
 # jammed from its stored elastic energy (docs/measured/history_reset/report.md says how).
@@ -10,7 +10,7 @@
 #        --out docs/measured/history_reset
 results: results/history_reset
 sizes: [large]
-seeds: [1, 2, 3, 4]
+seeds: [1, 2]          # more seeds: extend the list (each tree's run is ~10 shears of ~1.5 CPU-min, rate_state ~3)
 cases: [mu0.1, mu0.4, mu0.7, ratedep, ratestate]
 
 analysis:

@@ -10,7 +10,7 @@
 #        --out docs/measured/history_reset
 results: results/history_reset
 sizes: [large]
-seeds: [1, 2]          # more seeds: extend the list (each tree's run is ~10 shears of ~1.5 CPU-min, rate_state ~3)
+seeds: [1, 2]          # more seeds: extend the list (a large shear: 70-80 CPU-s here, rate_state ~200; results/benchmarks/)
 cases: [mu0.1, mu0.4, mu0.7, ratedep, ratestate]
 
 analysis:

@@ -38,6 +38,13 @@
    MathExtra::angmom_to_omega/richardson/mq_to_omega, set_xv/set_v) with one
    of those zeros is an exact zero, and adding it changes no bit: they are
    left out here, the remaining operations keep the stock order.
+
+   Per step the sphere loops (force sums, sphere x/v) run over each body's
+   own atoms (lists built at re-neighbouring), with the body's values
+   loaded once per body, and the body arrays are found once per run, not
+   by name every step. The atoms of a body are visited in increasing atom
+   index, as the stock loop over all atoms visits them, so every sum adds
+   the same terms in the same order.
 ------------------------------------------------------------------------- */
 
 #include <cmath>
@@ -77,17 +84,8 @@ template<typename C> C *body_prop(Multisphere &ms, const char *name, Error *erro
   return c;
 }
 
-inline double **vec3(Multisphere &ms, const char *name, Error *error)
-{ return body_prop<VectorContainer<double,3> >(ms,name,error)->begin(); }
-
-inline double **vec4(Multisphere &ms, const char *name, Error *error)
-{ return body_prop<VectorContainer<double,4> >(ms,name,error)->begin(); }
-
 inline bool **flag3(Multisphere &ms, const char *name, Error *error)
 { return body_prop<VectorContainer<bool,3> >(ms,name,error)->begin(); }
-
-template<typename T> T *scalar(Multisphere &ms, const char *name, Error *error)
-{ return body_prop<ScalarContainer<T> >(ms,name,error)->begin(); }
 
 } // namespace
 
@@ -97,7 +95,12 @@ FixMultispherePlanar::FixMultispherePlanar(LAMMPS *lmp, int narg, char **arg) :
   FixMultisphere(lmp, narg, arg),
   has_stream_(false),
   nbody_checked_(-1),
-  tag_max_checked_(-1)
+  tag_max_checked_(-1),
+  c_xcm_(0), c_vcm_(0), c_fcm_(0), c_torque_(0), c_ex_(0), c_ey_(0), c_ez_(0),
+  c_angmom_(0), c_omega_(0), c_inertia_(0), c_v_integrate_(0), c_dragforce_(0), c_hdtorque_(0),
+  c_quat_(0), c_masstotal_(0), c_start_step_(0),
+  lists_nlocal_(-1),
+  lists_nbody_(-1)
 {
   // FixMultisphere checks unknown keywords only for its own style names
   for (int iarg = 3; iarg < narg; iarg += 2)
@@ -116,6 +119,33 @@ FixMultispherePlanar::FixMultispherePlanar(LAMMPS *lmp, int narg, char **arg) :
   delete [] style;
   style = new char[strlen("multisphere")+1];
   strcpy(style,"multisphere");
+
+  find_body_arrays();
+}
+
+/* ----------------------------------------------------------------------
+   the body containers by name (once; the containers themselves never move)
+------------------------------------------------------------------------- */
+
+void FixMultispherePlanar::find_body_arrays()
+{
+  Multisphere &ms = data();
+  c_xcm_ = body_prop<VectorContainer<double,3> >(ms,"xcm",error);
+  c_vcm_ = body_prop<VectorContainer<double,3> >(ms,"vcm",error);
+  c_fcm_ = body_prop<VectorContainer<double,3> >(ms,"fcm",error);
+  c_torque_ = body_prop<VectorContainer<double,3> >(ms,"torque",error);
+  c_ex_ = body_prop<VectorContainer<double,3> >(ms,"ex_space",error);
+  c_ey_ = body_prop<VectorContainer<double,3> >(ms,"ey_space",error);
+  c_ez_ = body_prop<VectorContainer<double,3> >(ms,"ez_space",error);
+  c_angmom_ = body_prop<VectorContainer<double,3> >(ms,"angmom",error);
+  c_omega_ = body_prop<VectorContainer<double,3> >(ms,"omega",error);
+  c_inertia_ = body_prop<VectorContainer<double,3> >(ms,"inertia",error);
+  c_v_integrate_ = body_prop<VectorContainer<double,3> >(ms,"v_integrate",error);
+  c_dragforce_ = body_prop<VectorContainer<double,3> >(ms,"dragforce_cm",error);
+  c_hdtorque_ = body_prop<VectorContainer<double,3> >(ms,"hdtorque_cm",error);
+  c_quat_ = body_prop<VectorContainer<double,4> >(ms,"quat",error);
+  c_masstotal_ = body_prop<ScalarContainer<double> >(ms,"masstotal",error);
+  c_start_step_ = body_prop<ScalarContainer<int> >(ms,"start_step",error);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -135,7 +165,9 @@ void FixMultispherePlanar::init()
   if (CAdd_ != 0.)
     error->all(FLERR,"Fix multisphere/planar has no added mass (CAddRhoFluid; use fix multisphere)");
 
+  find_body_arrays();
   nbody_checked_ = -1; // check the bodies again at the next step
+  lists_nlocal_ = -1;  // and rebuild the per-body atom lists
 }
 
 /* ---------------------------------------------------------------------- */
@@ -143,7 +175,53 @@ void FixMultispherePlanar::init()
 void FixMultispherePlanar::setup(int vflag)
 {
   check_planar();
+  build_body_atoms();
   FixMultisphere::setup(vflag);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMultispherePlanar::setup_pre_neighbor()
+{
+  FixMultisphere::setup_pre_neighbor();   // calls pre_neighbor() (this class's)
+}
+
+void FixMultispherePlanar::pre_neighbor()
+{
+  FixMultisphere::pre_neighbor();         // bodies exchanged, map generated, lost atoms flagged
+  build_body_atoms();
+}
+
+/* ----------------------------------------------------------------------
+   body_atoms_: the local atoms of every local body in increasing atom index
+   (a counting sort by body of the atoms 0..nlocal-1)
+------------------------------------------------------------------------- */
+
+void FixMultispherePlanar::build_body_atoms()
+{
+  const int nlocal = atom->nlocal;
+  const int nbody = data().n_body();
+  body_first_.assign(nbody+1,0);
+  for (int i = 0; i < nlocal; i++)
+  {
+    if (body_[i] < 0) continue;
+    const int ib = map(body_[i]);
+    if (ib < 0) continue;
+    body_first_[ib+1]++;
+  }
+  for (int ib = 0; ib < nbody; ib++)
+    body_first_[ib+1] += body_first_[ib];
+  body_atoms_.resize(body_first_[nbody] > 0 ? body_first_[nbody] : 1);
+  std::vector<int> next(body_first_.begin(), body_first_.end()-1);
+  for (int i = 0; i < nlocal; i++)
+  {
+    if (body_[i] < 0) continue;
+    const int ib = map(body_[i]);
+    if (ib < 0) continue;
+    body_atoms_[next[ib]++] = i;
+  }
+  lists_nlocal_ = nlocal;
+  lists_nbody_ = nbody;
 }
 
 /* ----------------------------------------------------------------------
@@ -159,13 +237,13 @@ void FixMultispherePlanar::check_planar()
     return;
 
   Multisphere &ms = data();
-  double **vcm = vec3(ms,"vcm",error);
-  double **angmom = vec3(ms,"angmom",error);
-  double **omega = vec3(ms,"omega",error);
-  double **quat = vec4(ms,"quat",error);
-  double **ex = vec3(ms,"ex_space",error);
-  double **ey = vec3(ms,"ey_space",error);
-  double **ez = vec3(ms,"ez_space",error);
+  double **vcm = c_vcm_->begin();
+  double **angmom = c_angmom_->begin();
+  double **omega = c_omega_->begin();
+  double **quat = c_quat_->begin();
+  double **ex = c_ex_->begin();
+  double **ey = c_ey_->begin();
+  double **ez = c_ez_->begin();
   bool **fflag = flag3(ms,"fflag",error);
   bool **tflag = flag3(ms,"tflag",error);
 
@@ -200,29 +278,29 @@ void FixMultispherePlanar::check_planar()
    FixMultisphere::initial_integrate for planar bodies: velocity Verlet for
    vcm x,y and xcm, angmom z; omega z from angmom z (angmom_to_omega), the
    quaternion a full step by Richardson iteration (MathExtra::richardson
-   with w = (0,0,wz), m = (0,0,mz)), principal axes from it (q_to_exyz)
+   with w = (0,0,wz), m = (0,0,mz)), principal axes from it (q_to_exyz,
+   the same expressions written out here)
 ------------------------------------------------------------------------- */
 
 void FixMultispherePlanar::initial_integrate(int vflag)
 {
   check_planar();
 
-  Multisphere &ms = data();
-  double **xcm = vec3(ms,"xcm",error);
-  double **vcm = vec3(ms,"vcm",error);
-  double **fcm = vec3(ms,"fcm",error);
-  double **torquecm = vec3(ms,"torque",error);
-  double **ex = vec3(ms,"ex_space",error);
-  double **ey = vec3(ms,"ey_space",error);
-  double **ez = vec3(ms,"ez_space",error);
-  double **angmom = vec3(ms,"angmom",error);
-  double **omega = vec3(ms,"omega",error);
-  double **quat = vec4(ms,"quat",error);
-  double **inertia = vec3(ms,"inertia",error);
-  double *masstotal = scalar<double>(ms,"masstotal",error);
-  int *start_step = scalar<int>(ms,"start_step",error);
-  double **v_integrate = vec3(ms,"v_integrate",error);
-  const int nbody = ms.n_body();
+  double **xcm = c_xcm_->begin();
+  double **vcm = c_vcm_->begin();
+  double **fcm = c_fcm_->begin();
+  double **torquecm = c_torque_->begin();
+  double **ex = c_ex_->begin();
+  double **ey = c_ey_->begin();
+  double **ez = c_ez_->begin();
+  double **angmom = c_angmom_->begin();
+  double **omega = c_omega_->begin();
+  double **quat = c_quat_->begin();
+  double **inertia = c_inertia_->begin();
+  double *masstotal = c_masstotal_->begin();
+  int *start_step = c_start_step_->begin();
+  double **v_integrate = c_v_integrate_->begin();
+  const int nbody = data().n_body();
   const int timestep = update->ntimestep;
   const bool has_stream = has_stream_;
   const double hdtq = 0.5*dtq;
@@ -239,21 +317,26 @@ void FixMultispherePlanar::initial_integrate(int vflag)
     }
 
     // vcm 1/2 step, xcm full step (vcm[2] = 0: xcm[2] += 0)
+    double *vc = vcm[ib];
+    double *xc = xcm[ib];
     const double dtfm = dtf / masstotal[ib];
-    vcm[ib][0] += dtfm * fcm[ib][0];
-    vcm[ib][1] += dtfm * fcm[ib][1];
-    xcm[ib][0] += dtv * vcm[ib][0];
-    xcm[ib][1] += dtv * vcm[ib][1];
+    const double vx = vc[0] + dtfm * fcm[ib][0];
+    const double vy = vc[1] + dtfm * fcm[ib][1];
+    vc[0] = vx;
+    vc[1] = vy;
+    xc[0] += dtv * vx;
+    xc[1] += dtv * vy;
 
     // angmom z 1/2 step, omega z = (mz ez_z / I_z) ez_z (angmom_to_omega)
-    angmom[ib][2] += dtf * torquecm[ib][2];
-    const double mz = angmom[ib][2];
+    const double mz = angmom[ib][2] + dtf * torquecm[ib][2];
+    angmom[ib][2] = mz;
     const double Iz = inertia[ib][2];
     const double ezz = ez[ib][2];
     double wz = (Iz == 0.) ? 0. : (mz*ezz / Iz) * ezz;
 
     // Richardson iteration of dq/dt = 1/2 w q for w = (0,0,wz)
-    double *q = quat[ib];
+    double *qb = quat[ib];
+    double q[4] = { qb[0], qb[1], qb[2], qb[3] };
     double wq[4] = { -(wz*q[3]), -(wz*q[2]), wz*q[1], q[0]*wz };
     double qfull[4], qhalf[4];
     for (int k = 0; k < 4; k++) qfull[k] = q[k] + dtq * wq[k];
@@ -269,11 +352,23 @@ void FixMultispherePlanar::initial_integrate(int vflag)
     MathExtra::qnormalize(qhalf);
     for (int k = 0; k < 4; k++) q[k] = 2.0*qhalf[k] - qfull[k];
     MathExtra::qnormalize(q);
+    qb[0] = q[0]; qb[1] = q[1]; qb[2] = q[2]; qb[3] = q[3];
 
     omega[ib][0] = 0.;
     omega[ib][1] = 0.;
     omega[ib][2] = wz;
-    MathExtra::q_to_exyz(q,ex[ib],ey[ib],ez[ib]);
+
+    // MathExtra::q_to_exyz, term by term
+    double *exb = ex[ib], *eyb = ey[ib], *ezb = ez[ib];
+    exb[0] = q[0]*q[0] + q[1]*q[1] - q[2]*q[2] - q[3]*q[3];
+    exb[1] = 2.0 * (q[1]*q[2] + q[0]*q[3]);
+    exb[2] = 2.0 * (q[1]*q[3] - q[0]*q[2]);
+    eyb[0] = 2.0 * (q[1]*q[2] - q[0]*q[3]);
+    eyb[1] = q[0]*q[0] - q[1]*q[1] + q[2]*q[2] - q[3]*q[3];
+    eyb[2] = 2.0 * (q[2]*q[3] + q[0]*q[1]);
+    ezb[0] = 2.0 * (q[1]*q[3] + q[0]*q[2]);
+    ezb[1] = 2.0 * (q[2]*q[3] - q[0]*q[1]);
+    ezb[2] = q[0]*q[0] - q[1]*q[1] - q[2]*q[2] + q[3]*q[3];
   }
 
   if (vflag) v_setup(vflag);
@@ -294,17 +389,16 @@ void FixMultispherePlanar::final_integrate()
 {
   calc_force(false);
 
-  Multisphere &ms = data();
-  double **vcm = vec3(ms,"vcm",error);
-  double **fcm = vec3(ms,"fcm",error);
-  double **torquecm = vec3(ms,"torque",error);
-  double **ez = vec3(ms,"ez_space",error);
-  double **angmom = vec3(ms,"angmom",error);
-  double **omega = vec3(ms,"omega",error);
-  double **inertia = vec3(ms,"inertia",error);
-  double *masstotal = scalar<double>(ms,"masstotal",error);
-  int *start_step = scalar<int>(ms,"start_step",error);
-  const int nbody = ms.n_body();
+  double **vcm = c_vcm_->begin();
+  double **fcm = c_fcm_->begin();
+  double **torquecm = c_torque_->begin();
+  double **ez = c_ez_->begin();
+  double **angmom = c_angmom_->begin();
+  double **omega = c_omega_->begin();
+  double **inertia = c_inertia_->begin();
+  double *masstotal = c_masstotal_->begin();
+  int *start_step = c_start_step_->begin();
+  const int nbody = data().n_body();
   const int timestep = update->ntimestep;
   const bool has_stream = has_stream_;
 
@@ -315,13 +409,14 @@ void FixMultispherePlanar::final_integrate()
     const double dtfm = dtf / masstotal[ib];
     vcm[ib][0] += dtfm * fcm[ib][0];
     vcm[ib][1] += dtfm * fcm[ib][1];
-    angmom[ib][2] += dtf * torquecm[ib][2];
+    const double mz = angmom[ib][2] + dtf * torquecm[ib][2];
+    angmom[ib][2] = mz;
 
     const double Iz = inertia[ib][2];
     const double ezz = ez[ib][2];
     omega[ib][0] = 0.;
     omega[ib][1] = 0.;
-    omega[ib][2] = (Iz == 0.) ? 0. : (angmom[ib][2]*ezz / Iz) * ezz;
+    omega[ib][2] = (Iz == 0.) ? 0. : (mz*ezz / Iz) * ezz;
   }
 
   if (evflag) set_v();
@@ -336,36 +431,49 @@ void FixMultispherePlanar::final_integrate()
 /* ----------------------------------------------------------------------
    FixMultisphere::calc_force for a serial non-periodic box: forces of the
    local spheres (no ghosts, unwrapped = x), torque about z only (x/y
-   torques are discarded by tflag), then gravity and drag force on bodies
+   torques are discarded by tflag), then gravity and drag force on bodies.
+   Per body over its own atoms, in increasing atom index (the stock order).
 ------------------------------------------------------------------------- */
 
 void FixMultispherePlanar::calc_force(bool setupflag)
 {
-  double **x = atom->x;
-  double **f = atom->f;
-  double **torque = atom->torque;
-  const int nlocal = atom->nlocal;
+  ensure_body_atoms();
 
-  Multisphere &ms = data();
-  double **xcm = vec3(ms,"xcm",error);
-  double **fcm = vec3(ms,"fcm",error);
-  double **torquecm = vec3(ms,"torque",error);
-  double *masstotal = scalar<double>(ms,"masstotal",error);
-  const int nbody = ms.n_body();
+  double **xcm = c_xcm_->begin();
+  double **fcm = c_fcm_->begin();
+  double **torquecm = c_torque_->begin();
+  double *masstotal = c_masstotal_->begin();
+  const int nbody = data().n_body();
 
-  for (int i = 0; i < nlocal; i++)
+  if (atom->nlocal > 0)
   {
-    if (body_[i] < 0) continue;
-    const int ib = map(body_[i]);
-    if (ib < 0) continue;
+    // atom arrays are contiguous rows of 3 (memory->create)
+    const double * const x = atom->x[0];
+    const double * const f = atom->f[0];
+    const double * const torque = atom->torque[0];
+    const int * const first = &body_first_[0];
+    const int * const atoms = &body_atoms_[0];
 
-    const double *fi = f[i];
-    fcm[ib][0] += fi[0];
-    fcm[ib][1] += fi[1];
-    fcm[ib][2] += fi[2];
-    const double dx = x[i][0] - xcm[ib][0];
-    const double dy = x[i][1] - xcm[ib][1];
-    torquecm[ib][2] += dx*fi[1] - dy*fi[0] + torque[i][2];
+    for (int ib = 0; ib < nbody; ib++)
+    {
+      double *fc = fcm[ib];
+      double fx = fc[0], fy = fc[1], fz = fc[2];
+      double tz = torquecm[ib][2];
+      const double xc0 = xcm[ib][0], xc1 = xcm[ib][1];
+      for (int k = first[ib]; k < first[ib+1]; k++)
+      {
+        const int i3 = 3*atoms[k];
+        const double f0 = f[i3], f1 = f[i3+1];
+        fx += f0;
+        fy += f1;
+        fz += f[i3+2];
+        const double dx = x[i3] - xc0;
+        const double dy = x[i3+1] - xc1;
+        tz += dx*f1 - dy*f0 + torque[i3+2];
+      }
+      fc[0] = fx; fc[1] = fy; fc[2] = fz;
+      torquecm[ib][2] = tz;
+    }
   }
 
   if (fix_gravity_)
@@ -381,8 +489,8 @@ void FixMultispherePlanar::calc_force(bool setupflag)
   }
   if (add_dragforce_)
   {
-    double **dragforce_cm = vec3(ms,"dragforce_cm",error);
-    double **hdtorque_cm = vec3(ms,"hdtorque_cm",error);
+    double **dragforce_cm = c_dragforce_->begin();
+    double **hdtorque_cm = c_hdtorque_->begin();
     for (int ib = 0; ib < nbody; ib++)
     {
       vectorAdd3D(fcm[ib],dragforce_cm[ib],fcm[ib]);
@@ -394,54 +502,70 @@ void FixMultispherePlanar::calc_force(bool setupflag)
 /* ----------------------------------------------------------------------
    FixMultisphere::set_xv (POSITIONS true) and set_v (false) for planar bodies without virial:
    r = ex d0 + ey d1 (+ ez d2), v = vcm + w x r with w = (0,0,wz); with POSITIONS also x = r + xcm
-   and the body quaternion. One loop for both, in stock's order of operations (bitwise stock).
+   and the body quaternion. One loop for both, in stock's order of operations (bitwise stock);
+   per body over its own atoms, the body's values loaded once.
 ------------------------------------------------------------------------- */
 
 template <bool POSITIONS>
 void FixMultispherePlanar::set_planar()
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **omega_one = atom->omega;
+  ensure_body_atoms();
+  if (atom->nlocal == 0) return;
+
+  double * const x = atom->x[0];
+  double * const v = atom->v[0];
+  double * const omega_one = atom->omega[0];
   double **quat_one = atom->quaternion;
-  const int nlocal = atom->nlocal;
+  const double * const d = displace_[0];
 
-  Multisphere &ms = data();
-  double **vcm = vec3(ms,"vcm",error);
-  double **ex = vec3(ms,"ex_space",error);
-  double **ey = vec3(ms,"ey_space",error);
-  double **omega = vec3(ms,"omega",error);
-  double **xcm = POSITIONS ? vec3(ms,"xcm",error) : NULL;
-  double **ez = POSITIONS ? vec3(ms,"ez_space",error) : NULL;
-  double **quat = POSITIONS ? vec4(ms,"quat",error) : NULL;
+  double **vcm = c_vcm_->begin();
+  double **ex = c_ex_->begin();
+  double **ey = c_ey_->begin();
+  double **omega = c_omega_->begin();
+  double **xcm = POSITIONS ? c_xcm_->begin() : NULL;
+  double **ez = POSITIONS ? c_ez_->begin() : NULL;
+  double **quat = POSITIONS ? c_quat_->begin() : NULL;
+  const int nbody = data().n_body();
+  const int * const first = &body_first_[0];
+  const int * const atoms = &body_atoms_[0];
 
-  for (int i = 0; i < nlocal; i++)
+  for (int ib = 0; ib < nbody; ib++)
   {
-    if (body_[i] < 0) continue;
-    const int ib = map(body_[i]);
-    if (ib < 0) continue;
-
-    const double *d = displace_[i];
-    const double r0 = ex[ib][0]*d[0] + ey[ib][0]*d[1];
-    const double r1 = ex[ib][1]*d[0] + ey[ib][1]*d[1];
+    const double ex0 = ex[ib][0], ex1 = ex[ib][1];
+    const double ey0 = ey[ib][0], ey1 = ey[ib][1];
     const double wz = omega[ib][2];
-
-    v[i][0] = -(wz*r1) + vcm[ib][0];
-    v[i][1] = wz*r0 + vcm[ib][1];
-    v[i][2] = vcm[ib][2];
-
+    const double vc0 = vcm[ib][0], vc1 = vcm[ib][1], vc2 = vcm[ib][2];
+    double xc0 = 0., xc1 = 0., xc2 = 0., ez2 = 0.;
     if (POSITIONS)
     {
-      x[i][0] = r0 + xcm[ib][0];
-      x[i][1] = r1 + xcm[ib][1];
-      const double r2 = ez[ib][2]*d[2];
-      x[i][2] = r2 + xcm[ib][2];
+      xc0 = xcm[ib][0]; xc1 = xcm[ib][1]; xc2 = xcm[ib][2];
+      ez2 = ez[ib][2];
     }
+    for (int k = first[ib]; k < first[ib+1]; k++)
+    {
+      const int i = atoms[k];
+      const int i3 = 3*i;
+      const double d0 = d[i3], d1 = d[i3+1];
+      const double r0 = ex0*d0 + ey0*d1;
+      const double r1 = ex1*d0 + ey1*d1;
 
-    omega_one[i][0] = 0.;
-    omega_one[i][1] = 0.;
-    omega_one[i][2] = wz;
+      v[i3] = -(wz*r1) + vc0;
+      v[i3+1] = wz*r0 + vc1;
+      v[i3+2] = vc2;
 
-    if (POSITIONS && quat_one) vectorCopy4D(quat[ib],quat_one[i]);
+      if (POSITIONS)
+      {
+        x[i3] = r0 + xc0;
+        x[i3+1] = r1 + xc1;
+        const double r2 = ez2*d[i3+2];
+        x[i3+2] = r2 + xc2;
+      }
+
+      omega_one[i3] = 0.;
+      omega_one[i3+1] = 0.;
+      omega_one[i3+2] = wz;
+
+      if (POSITIONS && quat_one) vectorCopy4D(quat[ib],quat_one[i]);
+    }
   }
 }

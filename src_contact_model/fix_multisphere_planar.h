@@ -50,7 +50,10 @@ FixStyle(multisphere/planar,FixMultispherePlanar)
 #ifndef LMP_FIX_MULTISPHERE_PLANAR_H
 #define LMP_FIX_MULTISPHERE_PLANAR_H
 
+#include <vector>
 #include "fix_multisphere.h"
+#include "vector_container.h"
+#include "scalar_container.h"
 
 namespace LAMMPS_NS {
 
@@ -61,17 +64,40 @@ class FixMultispherePlanar : public FixMultisphere
 
   virtual void init();
   virtual void setup(int);
+  virtual void setup_pre_neighbor();
+  virtual void pre_neighbor();
   virtual void initial_integrate(int);
   virtual void final_integrate();
   virtual void calc_force(bool setupflag);
 
  private:
   void check_planar();
+  void find_body_arrays();
+  void build_body_atoms();
+  inline void ensure_body_atoms()
+  { if (atom->nlocal != lists_nlocal_ || data().n_body() != lists_nbody_) build_body_atoms(); }
   template <bool POSITIONS> void set_planar();   // set_xv (true) / set_v (false)
 
   bool has_stream_;      // a fix insert/stream exists (bodies wait for their start step); set in init()
   int nbody_checked_;    // bodies checked for planarity (re-checked when this changes)
   int tag_max_checked_;
+
+  // the body containers of Multisphere, looked up by name once (init) instead of every step; the
+  // containers live as long as the Multisphere, their arrays (begin()) move when they grow
+  VectorContainer<double,3> *c_xcm_, *c_vcm_, *c_fcm_, *c_torque_, *c_ex_, *c_ey_, *c_ez_,
+                            *c_angmom_, *c_omega_, *c_inertia_, *c_v_integrate_, *c_dragforce_, *c_hdtorque_;
+  VectorContainer<double,4> *c_quat_;
+  ScalarContainer<double> *c_masstotal_;
+  ScalarContainer<int> *c_start_step_;
+
+  // the local atoms of each local body, in increasing atom index (so the force sums add in the
+  // order of the stock loop over atoms): atoms body_atoms_[body_first_[ib] .. body_first_[ib+1]-1].
+  // Built in pre_neighbor (after exchange, sort and the body map; atoms do not move between two
+  // pre_neighbor calls) and whenever nlocal or the body count differ from the build's.
+  std::vector<int> body_first_;
+  std::vector<int> body_atoms_;
+  int lists_nlocal_;
+  int lists_nbody_;
 };
 
 }

@@ -3,7 +3,7 @@
 CORES ?= 2
 PY := .venv/bin/python
 
-.PHONY: engine engine-superquadric deck-interface test test-fast test-engine test-slurm campaign ci-campaign bench clean-results
+.PHONY: engine engine-superquadric deck-interface test test-fast test-engine test-slurm campaign ci-campaign bench profile clean-results
 
 engine:            ## build (or re-link the cached) engine: bin/liggghts, lib/libliggghts.so
 	bash engine/build.sh
@@ -32,8 +32,16 @@ campaign: engine   ## the paper campaign (4 cases x 2 sizes x 2 seeds), report i
 ci-campaign: engine
 	.venv/bin/snakemake --cores $(CORES) --configfile config/ci.yaml
 
-bench: engine      ## benchmark: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (loop/CPU ratios)
-	$(PY) tools/bench_contact.py
+BENCH_OUT ?= docs/measured/bench_contact.txt
+PROFILE_OUT ?= docs/measured/profile_shear_step.txt
+PROFILE_MODELS ?= planar
+PROFILE_STEPS ?= 400
+
+bench: engine      ## benchmark: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (ratios per step); output with its stamp in $(BENCH_OUT)
+	$(PY) tools/bench_contact.py --out $(BENCH_OUT)
+
+profile: engine    ## per-function shares of $(PROFILE_STEPS) planar shear steps (perf where it counts instructions, else callgrind; a few minutes), stamped, in $(PROFILE_OUT)
+	$(PY) tools/bench_contact.py --profile --models $(PROFILE_MODELS) --profile-steps $(PROFILE_STEPS) --out $(PROFILE_OUT)
 
 clean-results:
 	rm -rf results .snakemake

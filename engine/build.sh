@@ -9,6 +9,7 @@
 # compile reuses ccache for every untouched translation unit.
 #
 # Environment:
+#   ENGINE_KEY_ONLY=1  print the cache key of this tree's sources and exit (nothing built or linked)
 #   LIGGGHTS_SRC    a LIGGGHTS-PUBLIC tarball (.tar.xz/.tar.gz) or source checkout to use
 #                   instead of Debian's source package (no checksum check then)
 #   ICESHEAR_CACHE  cache root (default: ~/.cache/iceshear)
@@ -89,6 +90,8 @@ else
            (cd "$REPO" && sha256sum $SQ_FILES); } | sha256sum | cut -c1-16)
 fi
 PREFIX="$CACHE/engine/$KEY"
+# ENGINE_KEY_ONLY=1: print the key of this tree's sources and stop (tools/bench_contact.py's stamp)
+if [ -n "${ENGINE_KEY_ONLY:-}" ]; then echo "$KEY"; exit 0; fi
 
 # (re)point a link only when its target changes, so its mtime stays put for Snakemake
 relink() { [ "$(readlink "$2" 2>/dev/null)" = "$1" ] || ln -sfn "$1" "$2"; }

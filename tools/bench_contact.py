@@ -3,8 +3,14 @@
 
 Default models (interleaved in every repeat): stock (hooke/stiffness + history, stock fix multisphere),
 ours (evp + rate_dependent + fix contact/energy, stock fix multisphere), planar (ours with
-fix multisphere/planar, on ours' packing). Targets (issue 13): ours/stock <= 1.00, planar/stock <= 0.6
-of the mean loop time, peak RSS within 5 % of stock. --callgrind N1 N2: instructions per step instead.
+fix multisphere/planar, on ours' packing), ratedep (planar with mu(v)), rsplanar (planar with rate_state).
+Every ratio is of the loop time per step (the ratedep deck runs more steps than the others); targets
+(issue 28, same run): ours/stock <= 1.10, planar/stock <= 0.60, ratedep/stock <= 0.65,
+rsplanar/stock <= 0.80; peak RSS within 5 % of stock.
+--callgrind N1 N2: instructions per step instead. --profile: per-function shares of a planar shear
+step (perf where it counts instructions, callgrind otherwise; `make profile`).
+--out FILE: everything printed, headed by a stamp the tool writes itself (commit and dirty flag, engine
+key of the binary and of this tree's sources, machine, /proc/loadavg at start and end).
 
 Runs inputs/shear.in twice per repeat in the same invocation, interleaved A B A B ...:
   A  stock : -var normal_model hooke/stiffness -var tangential_model history        -var energy 0
@@ -22,8 +28,8 @@ Timed: only the shear runs. The benchmark figure is the sum of LIGGGHTS' own
 "Loop time of X on N procs for S steps" lines of each shear log (the deck runs in checkpoint
 segments); the process wall time (start-up, restart read/write included) and the peak RSS of the
 child (os.wait4 rusage) are recorded too, and the "Pair/Neigh/Comm/Outpt/Modify/Other time (%)"
-breakdown where the log has it. Prints ours/stock of the mean loop time (target <= 1.05) and of the
-mean process wall time.
+breakdown where the log has it. Prints the ratios per step of the loop time, the process wall time and
+the process CPU time (the last two include start-up and I/O).
 
 Usage (from anywhere; docs/benchmark.md):
   .venv/bin/python tools/bench_contact.py                                    # full box 0.6 x 0.4, small, d_shear 0.01 m
@@ -104,9 +110,11 @@ RATEDEP = Model("ratedep", "planar + rate-dependent mu(v)", "evp", "rate_depende
 RSPLANAR = Model("rsplanar", "planar + rate_state", "evp", "rate_dependent", 1, shear_tangential="rate_state",
                  integrator="planar")
 MODELS = {m.key: m for m in (STOCK, OURS, PAIRS, RS, PLANAR, RATEDEP, RSPLANAR)}
-# loop-time ratios: issue 13 (ours, planar), issue 23 (ratedep, rsplanar against stock constant mu)
-TARGETS = {"ours/stock": 1.00, "planar/stock": 0.75, "ratedep/stock": 0.80, "rsplanar/stock": 0.90}
+# ratios of the loop time per step, issue 28 (same run): ours (our contact physics and books on the stock
+# integrator), planar, ratedep (planar + mu(v)) and rsplanar (planar + rate_state) against stock
+TARGETS = {"ours/stock": 1.10, "planar/stock": 0.60, "ratedep/stock": 0.65, "rsplanar/stock": 0.80}
 RSS_TARGET = 1.05                                      # peak RSS within 5 % of stock
+DEFAULT_MODELS = "stock,ours,planar,ratedep,rsplanar"
 
 
 @dataclass
@@ -135,6 +143,150 @@ class ShearRun:
     maxrss_kb: int
     log: Path
     cpu_s: float = 0.0
+
+
+# ----------------------------------------------------------------------------------------------
+# stamp: what ran where (written by the tool into its output, never typed)
+# ----------------------------------------------------------------------------------------------
+def _run_text(cmd: list[str], cwd: Path | None = None, env: dict[str, str] | None = None) -> str | None:
+    """stdout of a command, stripped; None when it cannot run or fails."""
+    try:
+        p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           stdin=subprocess.DEVNULL, timeout=120)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return p.stdout.decode(errors="replace").strip() if p.returncode == 0 else None
+
+
+def git_state(repo: Path = REPO) -> dict[str, object]:
+    """Commit of the work tree and whether tracked files differ from it (untracked files do not count)."""
+    commit = _run_text(["git", "rev-parse", "HEAD"], cwd=repo)
+    status = _run_text(["git", "status", "--porcelain", "--untracked-files=no"], cwd=repo)
+    branch = _run_text(["git", "rev-parse", "--abbrev-ref", "HEAD"], cwd=repo)
+    return {"commit": commit, "dirty": None if status is None else bool(status), "branch": branch}
+
+
+def engine_key_of(engine: Path) -> str | None:
+    """Build key of an engine binary: the ENGINE_KEY file engine/build.sh writes next to it, else the
+    <key> of the cache path it links to (~/.cache/iceshear/engine/<key>/bin/liggghts)."""
+    exe = Path(os.path.realpath(engine))
+    keyfile = exe.parent / "ENGINE_KEY"
+    if keyfile.is_file():
+        key = keyfile.read_text().strip()
+        if key:
+            return key
+    parts = exe.parts
+    if len(parts) >= 4 and parts[-2] == "bin" and parts[-4] == "engine":
+        return parts[-3]
+    return None
+
+
+def tree_engine_key(repo: Path = REPO) -> str | None:
+    """The key engine/build.sh computes for this work tree's sources (ENGINE_KEY_ONLY=1: no build)."""
+    env = dict(os.environ, ENGINE_KEY_ONLY="1")
+    out = _run_text(["bash", str(repo / "engine" / "build.sh")], cwd=repo, env=env)
+    return out.splitlines()[-1].strip() if out else None
+
+
+def cpu_model(cpuinfo: str) -> str:
+    """'model name' of /proc/cpuinfo text (first CPU); '?' when absent."""
+    for line in cpuinfo.splitlines():
+        if line.lower().startswith("model name"):
+            return line.split(":", 1)[1].strip()
+    return "?"
+
+
+def machine_info() -> dict[str, object]:
+    u = os.uname()
+    try:
+        model = cpu_model(Path("/proc/cpuinfo").read_text())
+    except OSError:
+        model = "?"
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        usable = os.cpu_count()
+    return {"uname": f"{u.sysname} {u.release} {u.machine}", "host": u.nodename, "cpu": model,
+            "nproc": usable, "cpu_count": os.cpu_count()}
+
+
+def read_loadavg() -> str:
+    """/proc/loadavg as it is ('1min 5min 15min running/total lastpid'), or os.getloadavg()."""
+    try:
+        return Path("/proc/loadavg").read_text().strip()
+    except OSError:
+        return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def make_stamp(engine: Path, argv: list[str]) -> dict[str, object]:
+    """Everything the output file's header states: commit, engine keys, machine, load, command, time."""
+    key = engine_key_of(engine)
+    tree = tree_engine_key()
+    return {"date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "command": " ".join([".venv/bin/python", "tools/bench_contact.py"] + argv),
+            **git_state(), "engine": str(engine), "engine_resolved": os.path.realpath(engine),
+            "engine_key": key, "tree_engine_key": tree, **machine_info(), "load_start": read_loadavg()}
+
+
+def stamp_lines(st: dict[str, object]) -> list[str]:
+    """The header of an output file, from make_stamp()'s dict (and load_end when set). Pure."""
+    dirty = st.get("dirty")
+    commit = f"{st.get('commit') or '?'}" + (" (dirty: tracked files differ from the commit)" if dirty
+                                            else "" if dirty is False else " (dirty state unknown)")
+    key, tree = st.get("engine_key"), st.get("tree_engine_key")
+    if key and tree:
+        match = "= this tree's sources" if key == tree else f"!= this tree's sources ({tree}): a stale engine"
+    else:
+        match = "(this tree's key unknown)" if key else "(key unknown)"
+    lines = [f"# command: {st.get('command', '?')}",
+             f"# date (UTC): {st.get('date_utc', '?')}",
+             f"# commit: {commit}" + (f" on {st['branch']}" if st.get("branch") else ""),
+             f"# engine key: {key or '?'} {match}; binary {st.get('engine_resolved', '?')}",
+             f"# machine: {st.get('uname', '?')}, {st.get('cpu', '?')}, nproc {st.get('nproc', '?')}"
+             + (f" (of {st['cpu_count']})" if st.get("cpu_count") not in (None, st.get("nproc")) else ""),
+             f"# load (/proc/loadavg) at start: {st.get('load_start', '?')}"]
+    if st.get("load_end"):
+        lines.append(f"# load (/proc/loadavg) at end:   {st['load_end']}")
+    return lines
+
+
+class Tee:
+    """stdout that also keeps a copy, so the output file holds exactly what the tool printed."""
+
+    def __init__(self, stream):
+        self.stream, self.parts = stream, []
+
+    def write(self, text: str) -> int:
+        self.parts.append(text)
+        return self.stream.write(text)
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def text(self) -> str:
+        return "".join(self.parts)
+
+
+def per_step_s(loop_s: float, steps: int) -> float:
+    """Loop time per step [s]; nan without steps. Pure."""
+    return loop_s / steps if steps > 0 else float("nan")
+
+
+def mean_per_step(pairs: list[tuple[float, int]]) -> float:
+    """Mean over runs of (loop time / steps) of (loop_s, steps) pairs. Pure."""
+    vals = [per_step_s(t, n) for t, n in pairs]
+    return statistics.fmean(vals) if vals else float("nan")
+
+
+def per_step_ratio(a: list[tuple[float, int]], b: list[tuple[float, int]]) -> float:
+    """Ratio of the mean time per step of a's runs to b's: runs of different lengths (the ratedep deck
+    runs 135000 steps where the others run 125000) compare per step, not per run. Pure."""
+    return mean_per_step(a) / mean_per_step(b)
+
+
+def per_repeat_ratios(a: list[tuple[float, int]], b: list[tuple[float, int]]) -> list[float]:
+    """Per interleaved repeat i: (a_i per step) / (b_i per step). Pure."""
+    return [per_step_s(*x) / per_step_s(*y) for x, y in zip(a, b)]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -301,6 +453,9 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
     def walls(rs: list[ShearRun]) -> list[float]:
         return [r.wall_s for r in rs]
 
+    def loopsteps(rs: list[ShearRun]) -> list[tuple[float, int]]:
+        return [(r.timing.loop_s, r.timing.steps) for r in rs]
+
     def share(rs: list[ShearRun], name: str) -> str:
         tot = sum(r.timing.loop_s for r in rs)
         part = sum(r.timing.breakdown_s.get(name, 0.0) for r in rs)
@@ -336,8 +491,7 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
                       *(f"{min(loops(runs[k])):.3f} .. {max(loops(runs[k])):.3f}"
                         for k in keys)))
     print(fmt_row("ms per 1000 steps",
-                  *(f"{1e6 * mean(loops(runs[k])) / runs[k][0].timing.steps:.2f}"
-                    for k in keys)))
+                  *(f"{1e6 * mean_per_step(loopsteps(runs[k])):.2f}" for k in keys)))
     for n in names:
         print(fmt_row(f"{n} share of loop time", *(share(runs[k], n) for k in keys)))
     print(fmt_row("process wall per run [s]",
@@ -363,7 +517,7 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
                                             for k in keys)))
     print()
     if len({runs[k][0].timing.steps for k in keys}) > 1:
-        print("WARNING: the models ran a different number of steps; compare ms per 1000 steps")
+        print("note: the models ran different numbers of steps; every ratio below is per step")
     if len({packs[k].get("nblocks") for k in keys}) > 1:
         print("WARNING: the packings hold a different number of blocks")
     ratios: dict[str, dict[str, float]] = {}
@@ -371,18 +525,18 @@ def report(args: argparse.Namespace, runs: dict[str, list[ShearRun]],
                                  ("rs", "ours"), ("ratedep", "stock"), ("rsplanar", "stock"),
                                  ("ratedep", "planar"), ("rsplanar", "planar")) if a in runs and b in runs]
     for a, b in pairs:
-        rl = mean(loops(runs[a])) / mean(loops(runs[b]))
-        rw = mean(walls(runs[a])) / mean(walls(runs[b]))
+        ra, rb = runs[a], runs[b]
+        rl = per_step_ratio(loopsteps(ra), loopsteps(rb))
+        rw = per_step_ratio([(r.wall_s, r.timing.steps) for r in ra], [(r.wall_s, r.timing.steps) for r in rb])
+        rc = per_step_ratio([(r.cpu_s, r.timing.steps) for r in ra], [(r.cpu_s, r.timing.steps) for r in rb])
         # repeat-to-repeat scatter of the ratio (interleaved pairs a_i / b_i)
-        per = [x.timing.loop_s / y.timing.loop_s for x, y in zip(runs[a], runs[b])]
-        ratios[f"{a}/{b}"] = {"loop": rl, "wall": rw, "per_repeat_loop": per}
+        per = per_repeat_ratios(loopsteps(ra), loopsteps(rb))
+        ratios[f"{a}/{b}"] = {"loop": rl, "wall": rw, "cpu": rc, "per_repeat_loop": per}
         tgt = args.target if (a, b) == ("ours", "stock") else TARGETS.get(f"{a}/{b}")
-        print(f"ratio {a}/{b}, mean loop time    : {rl:.3f}  (per repeat {', '.join(f'{x:.3f}' for x in per)})"
+        print(f"ratio {a}/{b} per step, loop time    : {rl:.3f}  (per repeat {', '.join(f'{x:.3f}' for x in per)})"
               + (f"  (target <= {tgt:g}: {'MET' if rl <= tgt else 'NOT MET'})" if tgt is not None else ""))
-        print(f"ratio {a}/{b}, mean process wall : {rw:.3f}")
-        rc = mean([r.cpu_s for r in runs[a]]) / mean([r.cpu_s for r in runs[b]])
-        ratios[f"{a}/{b}"]["cpu"] = rc
-        print(f"ratio {a}/{b}, mean process CPU  : {rc:.3f}")
+        print(f"ratio {a}/{b} per step, process wall : {rw:.3f}")
+        print(f"ratio {a}/{b} per step, process CPU  : {rc:.3f}")
     ratio_loop = ratios.get("ours/stock", {}).get("loop", float("nan"))
     ratio_wall = ratios.get("ours/stock", {}).get("wall", float("nan"))
     ok = ratio_loop <= args.target
@@ -477,6 +631,211 @@ def run_callgrind(args: argparse.Namespace, models: list[Model], pack_dirs: dict
     return per_step
 
 
+# ----------------------------------------------------------------------------------------------
+# --profile: per-function shares of a shear step (perf where the hardware counts instructions,
+# callgrind otherwise)
+# ----------------------------------------------------------------------------------------------
+# glibc's memset/memcpy use `rep stosb`/`rep movsb` above a threshold; callgrind counts every byte of
+# those as one instruction (~30x what they cost), so under callgrind they take the vector loops instead
+GLIBC_NO_REP_STRING = "glibc.cpu.x86_rep_stosb_threshold=0x7fffffff:glibc.cpu.x86_rep_movsb_threshold=0x7fffffff"
+# what the step is spent on: the first pattern a function name matches (self counts, so the groups
+# partition the step)
+PROFILE_GROUPS: list[tuple[str, str]] = [
+    ("rigid bodies: fix multisphere(/planar)", r"FixMultisphere|Multisphere::|MathExtra::(q_to_exyz|richardson|"
+                                               r"angmom_to_omega|mq_to_omega|quat_to_mat)"),
+    ("mesh walls: contact history", r"FixContactHistoryMesh"),
+    ("mesh walls: contacts and stress", r"FixWallGran|Walls::Granular|FixMeshSurface|MeshModule|FixNeighlistMesh|"
+                                        r"TriMesh|MultiNodeMesh|FixMoveMesh|FixMesh|MeshMover"),
+    ("energy books: tally, flush, histograms", r"ContactTally|FixContactEnergy|tally_and_apply"),
+    ("pair loop: contact models", r"PairStyles::Granular|PairGran|ContactModels::|Iceshear::"),
+    ("neighbour lists", r"Neighbor::|NPair|NBin|NStencil|half_bin|granular_bin"),
+    ("gravity, addforce, reduce, output", r"FixGravity|FixAddForce|ComputeReduce|FixAveTime|FixPrint|Variable::|"
+                                          r"Thermo::|Output::|Dump|Compute"),
+    ("memset/memcpy", r"mem(set|cpy|move)"),
+]
+CG_LINE_RE = re.compile(r"^\s*([\d,]+)\s+\(\s*[\d.]+%\)\s+(\S.*)$")
+
+
+def callgrind_symbol(field: str) -> str:
+    """'file:function [object]' of callgrind_annotate -> the function. Pure."""
+    field = re.sub(r"\s+\[[^\]]*\]\s*$", "", field.strip())
+    m = re.match(r"^(\?\?\?|[^\s:()]+\.[A-Za-z]+):(.*)$", field)
+    return m.group(2) if m else field
+
+
+def parse_callgrind_annotate(text: str) -> tuple[int, dict[str, int]]:
+    """(program total, {function: count}) of `callgrind_annotate` output (self or --inclusive=yes). Pure."""
+    total, counts = 0, {}
+    for line in text.splitlines():
+        m = CG_LINE_RE.match(line)
+        if not m:
+            continue
+        n = int(m.group(1).replace(",", ""))
+        if "PROGRAM TOTALS" in m.group(2):
+            total = n
+            continue
+        name = callgrind_symbol(m.group(2))
+        counts[name] = counts.get(name, 0) + n
+    return total, counts
+
+
+def short_name(name: str, width: int = 96) -> str:
+    """A C++ signature without its argument list (templates kept), cut to width. Pure."""
+    depth, out = 0, []
+    for i, ch in enumerate(name):  # drop the outermost (...) argument list that follows the name
+        if ch == "<":
+            depth += 1
+        elif ch == ">":
+            depth -= 1
+        elif ch == "(" and depth == 0 and i > 0 and not name.startswith("operator", max(0, i - 8)):
+            out.append("()")
+            break
+        out.append(ch)
+    s = "".join(out)
+    return s if len(s) <= width else s[:width - 3] + "..."
+
+
+def group_shares(self_counts: dict[str, int], total: int) -> list[tuple[str, float]]:
+    """Share of the total per PROFILE_GROUPS group (first match) and 'other'. Pure."""
+    acc = {g: 0 for g, _ in PROFILE_GROUPS}
+    other = 0
+    for name, n in self_counts.items():
+        for g, pat in PROFILE_GROUPS:
+            if re.search(pat, name):
+                acc[g] += n
+                break
+        else:
+            other += n
+    out = [(g, acc[g] / total if total else float("nan")) for g, _ in PROFILE_GROUPS]
+    out.append(("other", other / total if total else float("nan")))
+    return out
+
+
+def perf_counts_instructions() -> bool:
+    """True when `perf stat -e instructions:u` counts (hardware counters reachable), else False."""
+    perf = shutil.which("perf")
+    if not perf:
+        return False
+    try:
+        p = subprocess.run([perf, "stat", "-x,", "-e", "instructions:u", "true"], stdout=subprocess.DEVNULL,
+                           stderr=subprocess.PIPE, timeout=30)
+    except (OSError, subprocess.SubprocessError):
+        return False
+    first = p.stderr.decode(errors="replace").strip().splitlines()[:1]
+    return p.returncode == 0 and bool(first) and first[0].split(",")[0].strip().isdigit()
+
+
+PERF_LINE_RE = re.compile(r"^\s*([\d.]+)%\s+(?:([\d.]+)%\s+)?\S+\s+\S+\s+\[[.kHu]\]\s+(.*)$")
+
+
+def parse_perf_report(text: str) -> dict[str, tuple[float, float | None]]:
+    """{symbol: (self share, children share or None)} of `perf report --stdio` (with or without
+    --children). Pure."""
+    out: dict[str, tuple[float, float | None]] = {}
+    for line in text.splitlines():
+        m = PERF_LINE_RE.match(line)
+        if not m:
+            continue
+        a, b, sym = float(m.group(1)) / 100, m.group(2), m.group(3).strip()
+        # with --children the columns are Children, Self
+        out[sym] = (float(b) / 100, a) if b is not None else (a, None)
+    return out
+
+
+def run_profile(args: argparse.Namespace, models: list[Model], pack_dirs: dict[str, Path],
+                extra: list[tuple[str, str]]) -> int:
+    """Per-function shares of `args.profile_steps` shear steps of each model (recon 0, t_vramp 0: the
+    benchmark's shear from its packing at constant speed), only the step loop counted."""
+    n = args.profile_steps
+    tool = args.profile_tool
+    if tool == "auto":
+        tool = "perf" if perf_counts_instructions() else "callgrind"
+    need = {"callgrind": ("valgrind", "callgrind_annotate"), "perf": ("perf",)}[tool]
+    for exe in need:
+        if not shutil.which(exe):
+            raise BenchError(f"--profile with {tool} needs {exe} (apt-get install "
+                             f"{'valgrind' if tool == 'callgrind' else 'linux-perf'})")
+    if tool == "callgrind":
+        copies = {d: valgrind_pack_copy(args, d) for d in set(pack_dirs.values())}
+        pack_dirs = {k: copies[d] for k, d in pack_dirs.items()}
+    hw = tool == "perf" and perf_counts_instructions()
+    print(f"profile: {n} shear steps per model from its packing (recon 0, t_vramp 0), by "
+          + ("callgrind instruction counts inside Verlet::run (the step loop; set-up and output between "
+             "runs not counted; glibc's rep-string memset/memcpy off, see GLIBC_NO_REP_STRING)"
+             if tool == "callgrind" else
+             ("perf instructions:u samples" if hw else "perf cpu-clock samples (time: depends on the load)")
+             + " of the whole process"), flush=True)
+    for m in models:
+        rdir = args.workdir / "profile" / f"{m.key}_{n}"
+        if rdir.exists():
+            shutil.rmtree(rdir)
+        rdir.mkdir(parents=True)
+        log, screen = rdir / "log.shear", rdir / "screen.shear"
+        svars = ([("root", str(REPO))] + geometry_vars(args) + m.shear_vars()
+                 + [("energy", str(m.energy)), ("mu", m.mu or args.mu), ("d_shear", repr(n * DT * V_SHEAR)),
+                    ("recon", "0"), ("t_vramp", "0"), ("pack_dir", str(pack_dirs[m.key])), ("run_dir", str(rdir))]
+                 + extra)
+        deck = [str(args.engine), "-in", str(SHEAR_DECK), "-log", str(log)] + var_args(svars)
+        if tool == "callgrind":
+            out = rdir / "callgrind.out"
+            cmd = ["env", f"GLIBC_TUNABLES={GLIBC_NO_REP_STRING}", shutil.which("valgrind"), "--tool=callgrind",
+                   "--toggle-collect=LAMMPS_NS::Verlet::run(int)", f"--callgrind-out-file={out}"] + deck
+        else:
+            out = rdir / "perf.data"
+            cmd = ([shutil.which("perf"), "record", "-q", "-g", "-o", str(out), "-e",
+                    "instructions:u" if hw else "cpu-clock", "-F", "999"] + deck)
+        print(f"[profile] {m.key} ...", end=" ", flush=True)
+        res = run_engine(cmd, screen, REPO)
+        if res.returncode != 0 or not out.exists():
+            raise fail(f"profile ({m.key})", cmd, res, log, screen, "engine or profiler error")
+        steps = parse_log(log).steps
+        print(f"{steps} steps, {res.wall_s:.0f} s", flush=True)
+        rows: list[tuple[str, float, float | None]] = []
+        if tool == "callgrind":
+            ann = shutil.which("callgrind_annotate")
+            self_txt = _run_text([ann, "--threshold=100", str(out)]) or ""
+            incl_txt = _run_text([ann, "--inclusive=yes", "--threshold=100", str(out)]) or ""
+            total, selfc = parse_callgrind_annotate(self_txt)
+            _, inclc = parse_callgrind_annotate(incl_txt)
+            if not total or not steps:
+                raise BenchError(f"profile ({m.key}): no instructions counted ({out})")
+            for name, c in selfc.items():
+                rows.append((name, c / total, inclc.get(name, 0) / total))
+            print(f"\n== {m.key} ({m.label}): {total / steps:.4e} instructions per step "
+                  f"({total:,} in {steps} steps of the step loop)")
+            groups = group_shares(selfc, total)
+        else:
+            rep = _run_text([shutil.which("perf"), "report", "-i", str(out), "--stdio", "--children",
+                             "--sort", "symbol", "-g", "none", "--percent-limit", "0.05"]) or ""
+            parsed = parse_perf_report(rep)
+            if not parsed:
+                raise BenchError(f"profile ({m.key}): perf report gave no samples ({out})")
+            rows = [(name, sf, ch) for name, (sf, ch) in parsed.items()]
+            print(f"\n== {m.key} ({m.label}): perf {'instructions:u' if hw else 'cpu-clock'} samples of "
+                  f"the whole process ({steps} steps of the step loop plus set-up)")
+            scale = sum(r[1] for r in rows) or 1.0
+            groups = group_shares({r[0]: round(1e6 * r[1] / scale) for r in rows}, 10 ** 6)
+        rows.sort(key=lambda r: -r[1])
+        print("share of the step by what it is spent on (self counts):")
+        for g, sh in groups:
+            print(f"  {100 * sh:5.1f} %  {g}")
+        print(f"functions, self >= {args.profile_min:g} % (self / inclusive share of the step):")
+        for name, sf, inc in rows:
+            if 100 * sf < args.profile_min:
+                continue
+            print(f"  {100 * sf:5.1f} %  {'' if inc is None else f'{100 * inc:5.1f} %'}  {short_name(name)}")
+        # the rigid-body fix, inclusive (its functions calling each other: the largest inclusive count)
+        fx = [r for r in rows if re.search(r"FixMultisphere", r[0])]
+        if fx and fx[0][2] is not None:
+            top = [r for r in rows if re.search(r"FixMultisphere\w*::(initial_integrate|final_integrate|pre_force"
+                                                r"|pre_final_integrate|pre_neighbor)\(", r[0])]
+            tot = sum(r[2] for r in top)
+            print(f"rigid bodies, inclusive (initial_integrate + final_integrate + pre_force + "
+                  f"pre_final_integrate + pre_neighbor): {100 * tot:.1f} % of the step")
+    print()
+    return 0
+
+
 def throughput(rs: list[ShearRun], pack: dict[str, str]) -> tuple[float, float]:
     """(sphere-steps, block-steps) per second of loop time and per core (MPI rank) of a model's runs.
     Spheres counted: all atoms of the packing (blocks' spheres; the lid is not in nspheres)."""
@@ -535,8 +894,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="extra -var for both decks and both models (part of the packing cache key)")
     p.add_argument("--target", type=float, default=TARGETS["ours/stock"], help="target ratio ours/stock")
-    p.add_argument("--models", default="stock,ours,planar,ratedep,rsplanar",
-                   help="comma-separated models, interleaved in this order: stock (hooke/stiffness + history), "
+    p.add_argument("--models", default=None,
+                   help=f"comma-separated models (default {DEFAULT_MODELS}; planar with --profile), interleaved in this order: stock (hooke/stiffness + history), "
                         "ours (evp + rate_dependent, sphere-contact histogram only), pairs (ours + the block-pair histogram, "
                          "as the campaign runs), rs (evp + rate_state on ours' packing), planar (ours with fix "
                          "multisphere/planar on ours' packing), ratedep (planar with the paper's rate-dependent mu(v)), "
@@ -546,6 +905,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                    help="instead of timed runs: instructions per shear step of every model under valgrind "
                         "callgrind, (I(N2) - I(N1)) / (N2 - N1) from two runs of N1 and N2 steps (no "
                         "re-consolidation, no speed ramp), so set-up cancels; load-independent")
+    p.add_argument("--profile", action="store_true",
+                   help="instead of timed runs: per-function shares of --profile-steps shear steps of each of "
+                        "--models (default planar), by perf where it counts instructions, else callgrind "
+                        "(`make profile`)")
+    p.add_argument("--profile-steps", type=int, default=400, help="shear steps of a --profile run")
+    p.add_argument("--profile-tool", choices=("auto", "perf", "callgrind"), default="auto",
+                   help="auto: perf if `perf stat -e instructions:u` counts, else callgrind (perf with "
+                        "cpu-clock samples where forced without hardware counters)")
+    p.add_argument("--profile-min", type=float, default=0.3, help="list functions of at least this self share [%%]")
+    p.add_argument("--out", type=Path, default=None,
+                   help="also write everything printed to this file, headed by the stamp (commit, engine "
+                        "key, machine, load), e.g. docs/measured/bench_contact.txt")
     p.add_argument("--pairs", action="store_true",
                    help="also run ours with `pairs yes` (block-pair histogram) in every repeat")
     args = p.parse_args(argv)
@@ -567,6 +938,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     bad = [n for n, _ in args.var if n in reserved]
     if bad:
         p.error(f"--var {bad[0]}: set by the benchmark (use its own option)")
+    if args.profile and args.callgrind:
+        p.error("--profile and --callgrind: choose one")
+    if args.profile_steps < 1:
+        p.error("--profile-steps must be >= 1")
+    if args.profile and args.models is None:
+        args.models = "planar"
+    if args.models is None:
+        args.models = DEFAULT_MODELS
     args.models = [m.strip() for m in args.models.split(",") if m.strip()]
     if not args.models or any(m not in MODELS for m in args.models):
         p.error(f"--models {','.join(args.models)}: allowed {', '.join(MODELS)}")
@@ -575,7 +954,29 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_args(argv)
+    if args.out is None:
+        return bench(args, argv)
+    tee = Tee(sys.stdout)
+    old, sys.stdout = sys.stdout, tee
+    try:
+        rc = bench(args, argv)
+    finally:
+        sys.stdout = old
+    stamp = getattr(args, "stamp", None)
+    if stamp is not None:
+        stamp["load_end"] = read_loadavg()
+        head = "\n".join(stamp_lines(stamp)) + "\n"
+        # the stamp as printed at the start is replaced by the full one (with the load at the end)
+        body = tee.text().split("\n")[args.stamp_printed:]
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(head + f"# exit status: {rc}\n\n" + "\n".join(body))
+        print(f"(output with its stamp: {args.out})")
+    return rc
+
+
+def bench(args: argparse.Namespace, argv: list[str]) -> int:
     if not args.engine.exists():
         print(f"error: engine {args.engine} not found (build it: `make engine`, or pass --engine)",
               file=sys.stderr)
@@ -584,6 +985,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: engine {args.engine} is not executable", file=sys.stderr)
         return 2
     args.engine = args.engine.absolute()
+    args.stamp = make_stamp(args.engine, argv)
+    args.stamp_printed = len(stamp_lines(args.stamp))
+    for line in stamp_lines(args.stamp):
+        print(line)
     extra = [(n, v) for n, v in args.var]
     args.workdir.mkdir(parents=True, exist_ok=True)
     models = [MODELS[k] for k in args.models] + ([PAIRS] if args.pairs and "pairs" not in args.models else [])
@@ -604,6 +1009,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.callgrind:
             run_callgrind(args, models, pack_dirs, extra)
             return 0
+        if args.profile:
+            return run_profile(args, models, pack_dirs, extra)
         load0 = os.getloadavg()[0]
         runs: dict[str, list[ShearRun]] = {m.key: [] for m in models}
         total = args.repeats * len(models)

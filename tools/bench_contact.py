@@ -576,7 +576,8 @@ def callgrind_instructions(args: argparse.Namespace, model: Model, pack_dir: Pat
     svars = ([("root", str(REPO))] + geometry_vars(args) + model.shear_vars()
              + [("energy", str(model.energy)), ("mu", model.mu or args.mu), ("d_shear", repr(d_shear)), ("recon", "0"),
                 ("t_vramp", "0"), ("pack_dir", str(pack_dir)), ("run_dir", str(rdir))] + extra)
-    cmd = ([valgrind, "--tool=callgrind", f"--callgrind-out-file={rdir / 'callgrind.out'}", str(args.engine),
+    cmd = (["env", f"GLIBC_TUNABLES={GLIBC_NO_REP_STRING}",   # rep stosb would count one instruction per byte
+            valgrind, "--tool=callgrind", f"--callgrind-out-file={rdir / 'callgrind.out'}", str(args.engine),
             "-in", str(SHEAR_DECK), "-log", str(log)] + var_args(svars))
     res = run_engine(cmd, screen, REPO)
     m = COLLECTED_RE.findall(screen.read_text(errors="replace"))

@@ -164,6 +164,12 @@ if [ "$VARIANT" = superquadric ]; then
   cp "$REPO"/src_superquadric/*.h "$REPO"/src_superquadric/*.cpp "$TREE/src/"
   cat "$REPO/engine/superquadric.whitelist" >> "$TREE/src/style_contact_model_user.whitelist"
 fi
+# Every source of this tree newer than every object in the shared build dir: the tarball keeps its
+# 2018 mtimes, so make would keep an object another tree's build compiled from other patches or
+# headers (e.g. a patched fix_contact_history_mesh.cpp) and link it with this tree's objects: a
+# class layout mismatch (heap corruption, a crash in PairGran::init_style was seen). ccache, keyed on
+# content, makes the recompile of unchanged files cheap.
+find "$TREE" -type f -exec touch {} +
 # Stable version string (Make.sh stamps date/user/git into version_liggghts.h, which would
 # defeat ccache for every file including it).
 sed -i 's/^  builddate=.*/  builddate=iceshear-'"$KEY"'/; s/^  wai=.*/  wai=iceshear/' "$TREE/src/Make.sh"

@@ -48,6 +48,9 @@
 ------------------------------------------------------------------------- */
 
 #include <cmath>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,6 +89,144 @@ template<typename C> C *body_prop(Multisphere &ms, const char *name, Error *erro
 
 inline bool **flag3(Multisphere &ms, const char *name, Error *error)
 { return body_prop<VectorContainer<bool,3> >(ms,name,error)->begin(); }
+
+#ifdef __SSE2__
+// lanes: body a (low) and body b (high)
+inline __m128d ld2(const double *a, const double *b) { return _mm_setr_pd(*a, *b); }
+inline void st2(__m128d v, double *a, double *b) { _mm_storel_pd(a, v); _mm_storeh_pd(b, v); }
+
+// MathExtra::qnormalize of both lanes: norm = 1 / sqrt(((q0 q0 + q1 q1) + q2 q2) + q3 q3), q *= norm
+inline void qnormalize2(__m128d q[4])
+{
+  const __m128d s = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(q[0],q[0]),_mm_mul_pd(q[1],q[1])),
+                                          _mm_mul_pd(q[2],q[2])),_mm_mul_pd(q[3],q[3]));
+  const __m128d norm = _mm_div_pd(_mm_set1_pd(1.0),_mm_sqrt_pd(s));
+  for (int k = 0; k < 4; k++) q[k] = _mm_mul_pd(q[k],norm);
+}
+
+// the scalar body loop of FixMultispherePlanar::initial_integrate for two bodies (lanes), in three
+// phases: load, compute (registers only), store. With no memory operation between the loads and the
+// stores the compiler can interleave the arithmetic of two such pairs (their sqrt/div chains overlap).
+struct PlanarPair
+{
+  __m128d masstotal, vcx, vcy, fx, fy, xcx, xcy, am, tq, Iz, ezz, q[4];   // in
+  __m128d ovcx, ovcy, oxcx, oxcy, omz, owz, oq[4], oex[3], oey[3], oez[3]; // out
+
+  inline void load(int ja, int jb, double **xcm, double **vcm, double **fcm, double **torquecm, double **ez,
+                   double **angmom, double **quat, double **inertia, const double *mass)
+  {
+    masstotal = ld2(&mass[ja],&mass[jb]);
+    vcx = ld2(&vcm[ja][0],&vcm[jb][0]); vcy = ld2(&vcm[ja][1],&vcm[jb][1]);
+    fx = ld2(&fcm[ja][0],&fcm[jb][0]);  fy = ld2(&fcm[ja][1],&fcm[jb][1]);
+    xcx = ld2(&xcm[ja][0],&xcm[jb][0]); xcy = ld2(&xcm[ja][1],&xcm[jb][1]);
+    am = ld2(&angmom[ja][2],&angmom[jb][2]);
+    tq = ld2(&torquecm[ja][2],&torquecm[jb][2]);
+    Iz = ld2(&inertia[ja][2],&inertia[jb][2]);
+    ezz = ld2(&ez[ja][2],&ez[jb][2]);
+    for (int k = 0; k < 4; k++) q[k] = ld2(&quat[ja][k],&quat[jb][k]);
+  }
+
+  inline void compute(__m128d vdtf, __m128d vdtv, __m128d vdtq, __m128d vhdtq)
+  {
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d sign = _mm_set1_pd(-0.0);
+    const __m128d two = _mm_set1_pd(2.0);
+
+    // vcm 1/2 step, xcm full step
+    const __m128d dtfm = _mm_div_pd(vdtf,masstotal);
+    ovcx = _mm_add_pd(vcx,_mm_mul_pd(dtfm,fx));
+    ovcy = _mm_add_pd(vcy,_mm_mul_pd(dtfm,fy));
+    oxcx = _mm_add_pd(xcx,_mm_mul_pd(vdtv,ovcx));
+    oxcy = _mm_add_pd(xcy,_mm_mul_pd(vdtv,ovcy));
+
+    // angmom z 1/2 step, omega z = (mz ez_z / I_z) ez_z, 0 where I_z = 0
+    const __m128d mz = _mm_add_pd(am,_mm_mul_pd(vdtf,tq));
+    omz = mz;
+    const __m128d Iz0 = _mm_cmpeq_pd(Iz,zero);
+    __m128d wz = _mm_andnot_pd(Iz0,_mm_mul_pd(_mm_div_pd(_mm_mul_pd(mz,ezz),Iz),ezz));
+
+    // Richardson iteration of dq/dt = 1/2 w q for w = (0,0,wz)
+    __m128d wq[4] = { _mm_xor_pd(_mm_mul_pd(wz,q[3]),sign), _mm_xor_pd(_mm_mul_pd(wz,q[2]),sign),
+                      _mm_mul_pd(wz,q[1]), _mm_mul_pd(q[0],wz) };
+    __m128d qfull[4], qhalf[4];
+    for (int k = 0; k < 4; k++) qfull[k] = _mm_add_pd(q[k],_mm_mul_pd(vdtq,wq[k]));
+    qnormalize2(qfull);
+    for (int k = 0; k < 4; k++) qhalf[k] = _mm_add_pd(q[k],_mm_mul_pd(vhdtq,wq[k]));
+    qnormalize2(qhalf);
+
+    // omega at 1/2 step from m and qhalf: wz = R22 (R22 mz / I_z)
+    const __m128d r22 = _mm_add_pd(_mm_sub_pd(_mm_sub_pd(_mm_mul_pd(qhalf[0],qhalf[0]),_mm_mul_pd(qhalf[1],qhalf[1])),
+                                              _mm_mul_pd(qhalf[2],qhalf[2])),_mm_mul_pd(qhalf[3],qhalf[3]));
+    wz = _mm_andnot_pd(Iz0,_mm_mul_pd(r22,_mm_div_pd(_mm_mul_pd(r22,mz),Iz)));
+    owz = wz;
+    wq[0] = _mm_xor_pd(_mm_mul_pd(wz,qhalf[3]),sign);
+    wq[1] = _mm_xor_pd(_mm_mul_pd(wz,qhalf[2]),sign);
+    wq[2] = _mm_mul_pd(wz,qhalf[1]);
+    wq[3] = _mm_mul_pd(qhalf[0],wz);
+    for (int k = 0; k < 4; k++) qhalf[k] = _mm_add_pd(qhalf[k],_mm_mul_pd(vhdtq,wq[k]));
+    qnormalize2(qhalf);
+    for (int k = 0; k < 4; k++) oq[k] = _mm_sub_pd(_mm_mul_pd(two,qhalf[k]),qfull[k]);
+    qnormalize2(oq);
+
+    // MathExtra::q_to_exyz, term by term
+    const __m128d q00 = _mm_mul_pd(oq[0],oq[0]), q11 = _mm_mul_pd(oq[1],oq[1]);
+    const __m128d q22 = _mm_mul_pd(oq[2],oq[2]), q33 = _mm_mul_pd(oq[3],oq[3]);
+    const __m128d q12 = _mm_mul_pd(oq[1],oq[2]), q03 = _mm_mul_pd(oq[0],oq[3]);
+    const __m128d q13 = _mm_mul_pd(oq[1],oq[3]), q02 = _mm_mul_pd(oq[0],oq[2]);
+    const __m128d q23 = _mm_mul_pd(oq[2],oq[3]), q01 = _mm_mul_pd(oq[0],oq[1]);
+    oex[0] = _mm_sub_pd(_mm_sub_pd(_mm_add_pd(q00,q11),q22),q33);
+    oex[1] = _mm_mul_pd(two,_mm_add_pd(q12,q03));
+    oex[2] = _mm_mul_pd(two,_mm_sub_pd(q13,q02));
+    oey[0] = _mm_mul_pd(two,_mm_sub_pd(q12,q03));
+    oey[1] = _mm_sub_pd(_mm_add_pd(_mm_sub_pd(q00,q11),q22),q33);
+    oey[2] = _mm_mul_pd(two,_mm_add_pd(q23,q01));
+    oez[0] = _mm_mul_pd(two,_mm_add_pd(q13,q02));
+    oez[1] = _mm_mul_pd(two,_mm_sub_pd(q23,q01));
+    oez[2] = _mm_add_pd(_mm_sub_pd(_mm_sub_pd(q00,q11),q22),q33);
+  }
+
+  inline void store(int ja, int jb, double **xcm, double **vcm, double **ex, double **ey, double **ez,
+                    double **angmom, double **omega, double **quat) const
+  {
+    const __m128d zero = _mm_setzero_pd();
+    st2(ovcx,&vcm[ja][0],&vcm[jb][0]); st2(ovcy,&vcm[ja][1],&vcm[jb][1]);
+    st2(oxcx,&xcm[ja][0],&xcm[jb][0]); st2(oxcy,&xcm[ja][1],&xcm[jb][1]);
+    st2(omz,&angmom[ja][2],&angmom[jb][2]);
+    for (int k = 0; k < 4; k++) st2(oq[k],&quat[ja][k],&quat[jb][k]);
+    st2(zero,&omega[ja][0],&omega[jb][0]);
+    st2(zero,&omega[ja][1],&omega[jb][1]);
+    st2(owz,&omega[ja][2],&omega[jb][2]);
+    for (int k = 0; k < 3; k++)
+    {
+      st2(oex[k],&ex[ja][k],&ex[jb][k]);
+      st2(oey[k],&ey[ja][k],&ey[jb][k]);
+      st2(oez[k],&ez[ja][k],&ez[jb][k]);
+    }
+  }
+};
+
+// the scalar body loop of FixMultispherePlanar::final_integrate for bodies ia and ia+1
+inline void planar_final_pair(int ia, double **vcm, double **fcm, double **torquecm, double **ez,
+                              double **angmom, double **omega, double **inertia, const double *masstotal,
+                              double dtf)
+{
+  const int ja = ia, jb = ia+1;
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d vdtf = _mm_set1_pd(dtf);
+  const __m128d dtfm = _mm_div_pd(vdtf,ld2(&masstotal[ja],&masstotal[jb]));
+  st2(_mm_add_pd(ld2(&vcm[ja][0],&vcm[jb][0]),_mm_mul_pd(dtfm,ld2(&fcm[ja][0],&fcm[jb][0]))),&vcm[ja][0],&vcm[jb][0]);
+  st2(_mm_add_pd(ld2(&vcm[ja][1],&vcm[jb][1]),_mm_mul_pd(dtfm,ld2(&fcm[ja][1],&fcm[jb][1]))),&vcm[ja][1],&vcm[jb][1]);
+  const __m128d mz = _mm_add_pd(ld2(&angmom[ja][2],&angmom[jb][2]),
+                                _mm_mul_pd(vdtf,ld2(&torquecm[ja][2],&torquecm[jb][2])));
+  st2(mz,&angmom[ja][2],&angmom[jb][2]);
+  const __m128d Iz = ld2(&inertia[ja][2],&inertia[jb][2]);
+  const __m128d ezz = ld2(&ez[ja][2],&ez[jb][2]);
+  st2(zero,&omega[ja][0],&omega[jb][0]);
+  st2(zero,&omega[ja][1],&omega[jb][1]);
+  st2(_mm_andnot_pd(_mm_cmpeq_pd(Iz,zero),_mm_mul_pd(_mm_div_pd(_mm_mul_pd(mz,ezz),Iz),ezz)),
+      &omega[ja][2],&omega[jb][2]);
+}
+#endif
 
 } // namespace
 
@@ -305,7 +446,35 @@ void FixMultispherePlanar::initial_integrate(int vflag)
   const bool has_stream = has_stream_;
   const double hdtq = 0.5*dtq;
 
-  for (int ib = 0; ib < nbody; ib++)
+  int ib0 = 0;
+#ifdef __SSE2__
+  // two bodies at a time in the two lanes of SSE2 registers: each lane does exactly the scalar
+  // loop's operations below (IEEE add, mul, div and sqrt, correctly rounded per lane), so the
+  // results are the same bits; the sqrt/div chains of two bodies overlap instead of queueing
+  if (!has_stream)
+  {
+    const __m128d vdtf = _mm_set1_pd(dtf), vdtv = _mm_set1_pd(dtv);
+    const __m128d vdtq = _mm_set1_pd(dtq), vhdtq = _mm_set1_pd(hdtq);
+    PlanarPair A, B;
+    for (; ib0+3 < nbody; ib0 += 4)   // two pairs: load both, compute both, store both
+    {
+      A.load(ib0,ib0+1,xcm,vcm,fcm,torquecm,ez,angmom,quat,inertia,masstotal);
+      B.load(ib0+2,ib0+3,xcm,vcm,fcm,torquecm,ez,angmom,quat,inertia,masstotal);
+      A.compute(vdtf,vdtv,vdtq,vhdtq);
+      B.compute(vdtf,vdtv,vdtq,vhdtq);
+      A.store(ib0,ib0+1,xcm,vcm,ex,ey,ez,angmom,omega,quat);
+      B.store(ib0+2,ib0+3,xcm,vcm,ex,ey,ez,angmom,omega,quat);
+    }
+    for (; ib0+1 < nbody; ib0 += 2)
+    {
+      A.load(ib0,ib0+1,xcm,vcm,fcm,torquecm,ez,angmom,quat,inertia,masstotal);
+      A.compute(vdtf,vdtv,vdtq,vhdtq);
+      A.store(ib0,ib0+1,xcm,vcm,ex,ey,ez,angmom,omega,quat);
+    }
+  }
+#endif
+
+  for (int ib = ib0; ib < nbody; ib++)
   {
     if (has_stream && timestep < start_step[ib])
     {
@@ -402,7 +571,14 @@ void FixMultispherePlanar::final_integrate()
   const int timestep = update->ntimestep;
   const bool has_stream = has_stream_;
 
-  for (int ib = 0; ib < nbody; ib++)
+  int ib0 = 0;
+#ifdef __SSE2__
+  if (!has_stream)   // two bodies at a time, the scalar loop's operations per lane (as initial_integrate)
+    for (; ib0+1 < nbody; ib0 += 2)
+      planar_final_pair(ib0,vcm,fcm,torquecm,ez,angmom,omega,inertia,masstotal,dtf);
+#endif
+
+  for (int ib = ib0; ib < nbody; ib++)
   {
     if (has_stream && timestep < start_step[ib]) continue;
 

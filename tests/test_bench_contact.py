@@ -187,3 +187,12 @@ def test_parse_perf_report_with_children():
     got = bc.parse_perf_report(text)
     assert got["__memset_avx2_unaligned_erms"] == pytest.approx((0.023, 0.023))
     assert got["LIGGGHTS::PairStyles::Granular<X>::compute_force"] == pytest.approx((0.291, 0.40))
+
+
+def test_parse_perf_report_self_only_with_ipc_columns():
+    text = ("    30.86%  [.] LIGGGHTS::PairStyles::Granular<X>::compute_force          -      -  \n"
+            "            |--3.75%--0\n"
+            "     8.85%  [.] LAMMPS_NS::FixMultispherePlanar::initial_integrate\n")
+    got = bc.parse_perf_report(text)
+    assert got == {"LIGGGHTS::PairStyles::Granular<X>::compute_force": (pytest.approx(0.3086), None),
+                   "LAMMPS_NS::FixMultispherePlanar::initial_integrate": (pytest.approx(0.0885), None)}

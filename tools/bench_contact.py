@@ -726,7 +726,9 @@ def perf_counts_instructions() -> bool:
     return p.returncode == 0 and bool(first) and first[0].split(",")[0].strip().isdigit()
 
 
-PERF_LINE_RE = re.compile(r"^\s*([\d.]+)%\s+(?:([\d.]+)%\s+)?\S+\s+\S+\s+\[[.kHu]\]\s+(.*)$")
+# "  31.02%  30.86%  [.] symbol   -  -": Children and Self (--children) or Self alone, optionally
+# command and object columns before "[.]", optionally perf's trailing IPC columns
+PERF_LINE_RE = re.compile(r"^\s*([\d.]+)%\s+(?:([\d.]+)%\s+)?(?:\S+\s+\S+\s+)?\[[.kHu]\]\s+(.*?)(?:\s+-\s+-)?\s*$")
 
 
 def parse_perf_report(text: str) -> dict[str, tuple[float, float | None]]:
@@ -783,7 +785,7 @@ def run_profile(args: argparse.Namespace, models: list[Model], pack_dirs: dict[s
                    "--toggle-collect=LAMMPS_NS::Verlet::run(int)", f"--callgrind-out-file={out}"] + deck
         else:
             out = rdir / "perf.data"
-            cmd = ([shutil.which("perf"), "record", "-q", "-g", "-o", str(out), "-e",
+            cmd = ([shutil.which("perf"), "record", "-q", "-o", str(out), "-e",
                     "instructions:u" if hw else "cpu-clock", "-F", "999"] + deck)
         print(f"[profile] {m.key} ...", end=" ", flush=True)
         res = run_engine(cmd, screen, REPO)
@@ -806,8 +808,9 @@ def run_profile(args: argparse.Namespace, models: list[Model], pack_dirs: dict[s
                   f"({total:,} in {steps} steps of the step loop)")
             groups = group_shares(selfc, total)
         else:
-            rep = _run_text([shutil.which("perf"), "report", "-i", str(out), "--stdio", "--children",
-                             "--sort", "symbol", "-g", "none", "--percent-limit", "0.05"]) or ""
+            # self shares only: the engine has no frame pointers, so perf's call chains (children) are not reliable
+            rep = _run_text([shutil.which("perf"), "report", "-i", str(out), "--stdio", "--no-children",
+                             "--sort", "symbol", "--percent-limit", "0.05"]) or ""
             parsed = parse_perf_report(rep)
             if not parsed:
                 raise BenchError(f"profile ({m.key}): perf report gave no samples ({out})")

@@ -33,15 +33,16 @@ ci-campaign: engine
 	.venv/bin/snakemake --cores $(CORES) --configfile config/ci.yaml
 
 BENCH_OUT ?= docs/measured/bench_contact.txt
+BENCH_WORKDIR ?= /tmp/iceshear-bench
 PROFILE_OUT ?= docs/measured/profile_shear_step.txt
 PROFILE_MODELS ?= planar
 PROFILE_STEPS ?= 400
 
 bench: engine      ## benchmark: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (ratios per step); output with its stamp in $(BENCH_OUT)
-	$(PY) tools/bench_contact.py --out $(BENCH_OUT)
+	$(PY) tools/bench_contact.py --workdir $(BENCH_WORKDIR) --out $(BENCH_OUT)
 
 profile: engine    ## per-function shares of $(PROFILE_STEPS) planar shear steps (perf where it counts instructions, else callgrind; a few minutes), stamped, in $(PROFILE_OUT)
-	$(PY) tools/bench_contact.py --profile --models $(PROFILE_MODELS) --profile-steps $(PROFILE_STEPS) --out $(PROFILE_OUT)
+	$(PY) tools/bench_contact.py --workdir $(BENCH_WORKDIR) --profile --models $(PROFILE_MODELS) --profile-steps $(PROFILE_STEPS) --out $(PROFILE_OUT)
 
 clean-results:
 	rm -rf results .snakemake

@@ -146,6 +146,7 @@ Ir                    file:function
 101,736,580 (13.15%)  ./string/../sysdeps/x86_64/multiarch/memset-vec-unaligned-erms.S:__memset_avx2_unaligned_erms [/usr/lib/x86_64-linux-gnu/libc.so.6]
  75,879,600 ( 9.81%)  ???:LAMMPS_NS::FixContactHistoryMesh::markAllContacts() [/x/bin/liggghts]
  53,464,500 ( 6.91%)  ???:void LAMMPS_NS::FixMultispherePlanar::set_planar<true>() [/x/bin/liggghts]
+ 16,000,000 ( 2.07%)  ???:(anonymous namespace)::PlanarPair::compute(double __vector(2), double __vector(2)) [/x/bin/liggghts]
   8,376,000 ( 1.08%)  ???:MathExtra::q_to_exyz(double*, double*, double*, double*) [/x/bin/liggghts]
   5,000,000 ( 0.65%)  ???:LAMMPS_NS::SomethingElse::run() [/x/bin/liggghts]
 """
@@ -157,13 +158,13 @@ def test_parse_callgrind_annotate():
     assert counts["LAMMPS_NS::FixContactHistoryMesh::markAllContacts()"] == 75879600
     assert counts["__memset_avx2_unaligned_erms"] == 101736580
     assert counts["void LAMMPS_NS::FixMultispherePlanar::set_planar<true>()"] == 53464500
-    assert len(counts) == 6
+    assert len(counts) == 7
 
 
 def test_group_shares_partition_the_step():
     total, counts = bc.parse_callgrind_annotate(ANNOTATE)
     g = dict(bc.group_shares(counts, total))
-    assert g["rigid bodies: fix multisphere(/planar)"] == pytest.approx((53464500 + 8376000) / total)
+    assert g["rigid bodies: fix multisphere(/planar)"] == pytest.approx((53464500 + 16000000 + 8376000) / total)
     assert g["mesh walls: contact history"] == pytest.approx(75879600 / total)
     assert g["pair loop: contact models"] == pytest.approx(231219191 / total)
     assert g["memset/memcpy"] == pytest.approx(101736580 / total)

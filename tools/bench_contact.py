@@ -642,8 +642,8 @@ GLIBC_NO_REP_STRING = "glibc.cpu.x86_rep_stosb_threshold=0x7fffffff:glibc.cpu.x8
 # what the step is spent on: the first pattern a function name matches (self counts, so the groups
 # partition the step)
 PROFILE_GROUPS: list[tuple[str, str]] = [
-    ("rigid bodies: fix multisphere(/planar)", r"FixMultisphere|Multisphere::|MathExtra::(q_to_exyz|richardson|"
-                                               r"angmom_to_omega|mq_to_omega|quat_to_mat)"),
+    ("rigid bodies: fix multisphere(/planar)", r"FixMultisphere|Multisphere::|PlanarPair|MathExtra::(q_to_exyz|"
+                                               r"richardson|angmom_to_omega|mq_to_omega|quat_to_mat)"),
     ("mesh walls: contact history", r"FixContactHistoryMesh"),
     ("mesh walls: contacts and stress", r"FixWallGran|Walls::Granular|FixMeshSurface|MeshModule|FixNeighlistMesh|"
                                         r"TriMesh|MultiNodeMesh|FixMoveMesh|FixMesh|MeshMover"),

@@ -9,6 +9,7 @@
 # compile reuses ccache for every untouched translation unit.
 #
 # Environment:
+#   ENGINE_KEY_ONLY=1  print the cache key of this tree's sources and exit (nothing built or linked)
 #   LIGGGHTS_SRC    a LIGGGHTS-PUBLIC tarball (.tar.xz/.tar.gz) or source checkout to use
 #                   instead of Debian's source package (no checksum check then)
 #   ICESHEAR_CACHE  cache root (default: ~/.cache/iceshear)
@@ -89,6 +90,8 @@ else
            (cd "$REPO" && sha256sum $SQ_FILES); } | sha256sum | cut -c1-16)
 fi
 PREFIX="$CACHE/engine/$KEY"
+# ENGINE_KEY_ONLY=1: print the key of this tree's sources and stop (tools/bench_contact.py's stamp)
+if [ -n "${ENGINE_KEY_ONLY:-}" ]; then echo "$KEY"; exit 0; fi
 
 # (re)point a link only when its target changes, so its mtime stays put for Snakemake
 relink() { [ "$(readlink "$2" 2>/dev/null)" = "$1" ] || ln -sfn "$1" "$2"; }
@@ -161,6 +164,12 @@ if [ "$VARIANT" = superquadric ]; then
   cp "$REPO"/src_superquadric/*.h "$REPO"/src_superquadric/*.cpp "$TREE/src/"
   cat "$REPO/engine/superquadric.whitelist" >> "$TREE/src/style_contact_model_user.whitelist"
 fi
+# Every source of this tree newer than every object in the shared build dir: the tarball keeps its
+# 2018 mtimes, so make would keep an object another tree's build compiled from other patches or
+# headers (e.g. a patched fix_contact_history_mesh.cpp) and link it with this tree's objects: a
+# class layout mismatch (heap corruption, a crash in PairGran::init_style was seen). ccache, keyed on
+# content, makes the recompile of unchanged files cheap.
+find "$TREE" -type f -exec touch {} +
 # Stable version string (Make.sh stamps date/user/git into version_liggghts.h, which would
 # defeat ccache for every file including it).
 sed -i 's/^  builddate=.*/  builddate=iceshear-'"$KEY"'/; s/^  wai=.*/  wai=iceshear/' "$TREE/src/Make.sh"

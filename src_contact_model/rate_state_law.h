@@ -80,9 +80,10 @@ struct RateStateLaw
     double b_over_a;
     double v0_over_dc;
     double inv_a;
+    double a_stop;       // 5e-17 a: Newton stops when step^2 <= a_stop mu (solve())
 
     RateStateLaw() : mu0(0), a(0), b(0), v0(1), dc(1), tc(0), mu_max(0), v_init(1),
-                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0) {}
+                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0), a_stop(0) {}
 
     // law: 0 = aging (tc ignored, taken as 0), 1 = critical slip time tc
     RateStateLaw(double mu0_, double a_, double b_, double v0_, double dc_, double tc_,
@@ -93,7 +94,8 @@ struct RateStateLaw
         ln_c0(a_ > 0.0 ? mu0_ / a_ - std::log(2.0 * v0_) : 0.0),
         b_over_a(a_ > 0.0 ? b_ / a_ : 0.0),
         v0_over_dc(v0_ / dc_),
-        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0)
+        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0),
+        a_stop(5e-17 * a_)
     {}
 
     // ln of the scale e^lnC = exp(psi/a)/(2 v0) at state theta
@@ -116,80 +118,220 @@ struct RateStateLaw
         return mu_of_lx(std::log(v) + ln_scale(theta));
     }
 
-    // the slip speed at which the (uncapped) law gives mu: sinh(mu/a) e^-lnC (log space:
-    // finite for any a > 0 and state)
-    inline double speed_of_mu(const double m, const double lnC) const
+    // ln of the scale and the scale's inverse e^-lnC, the two numbers the solve needs of a state
+    struct Scale { double lnC, eL; };
+    inline Scale scale(const double theta) const
     {
-        const double z = m * inv_a;
-        const double ls = z > 20.0 ? z - 0.69314718055994531 : std::log(std::sinh(z));
-        return std::exp(std::min(ls - lnC, 700.0));
+        Scale s;
+        s.lnC = ln_scale(theta);
+        s.eL = std::exp(-s.lnC);
+        return s;
+    }
+    // the scale at theta1 = theta0 (1 + r) from the scale at theta0: lnC moves by (b/a) ln(1 + r);
+    // for |r| < 1e-4 (every step of a sliding contact moves theta by ~w dt/(dc + w tc)) by series,
+    // ln(1 + r) to r^5/5 < 2e-21 and e^-d to d^6/720, without a log or an exp
+    inline Scale rescale(const Scale & s0, const double theta0, const double theta1, int & calls) const
+    {
+        const double r = (theta1 - theta0) / theta0;
+        const double d = b_over_a * r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 - 0.25 * r)));
+        if (!(std::fabs(r) < 1e-4) || !(std::fabs(d) < 1e-3)) { calls += 2; return scale(theta1); }
+        Scale s;
+        s.lnC = s0.lnC + d;
+        s.eL = s0.eL * (1.0 + d * (-1.0 + d * (0.5 + d * (-1.0 / 6.0 + d * (1.0 / 24.0 - d / 120.0)))));
+        return s;
     }
 
-    struct Slip { double mu, w; int iterations; };
-
-    // implicit friction of one contact (see the header): Ftr >= 0 [N], fn = |Fn| [N],
-    // kdt > 0 [N s/m], lnC of the state the step ends in, mu_guess a start (e.g. mu at the
-    // contact's relative speed; used only if it lies right of the root)
-    inline Slip solve(const double Ftr, const double fn, const double kdt, const double lnC,
-                      const double mu_guess) const
+    // sinh and cosh of mu/a at the last point where they were formed from an exponential: near it
+    // (|dz| <= 0.05 and <= z/4: no cancellation) sinh and cosh of z + dz follow by the addition
+    // theorem with series of sinh dz, cosh dz to dz^9 / 9! (relative 3e-20), so the Newton steps
+    // after the first and the state's second solve cost no transcendental call
+    struct Anchor
     {
-        Slip s = { 0.0, 0.0, 0 };
-        if (!(Ftr > 0.0)) return s;
-        if (frictionless || !(fn > 0.0)) { s.w = Ftr / kdt; return s; }
-        const double w_all = Ftr / kdt;      // the slip speed if the whole force let go
-        // the cap: at mu_max the law slips at speed_of_mu(mu_max); beyond it mu stays mu_max
-        const double mu_all = Ftr / fn;      // mu if the contact did not slip at all
-        if (mu_all >= mu_max && Ftr - kdt * speed_of_mu(mu_max, lnC) >= fn * mu_max)
+        double z, S, C;
+        bool valid;
+        Anchor() : z(0), S(0), C(1), valid(false) {}
+    };
+
+    // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and dw/dmu; returns the number
+    // of transcendental calls (0 or 1). Direct while e^-lnC and e^(m/a) are in double range, else in
+    // log space (a < ~mu/700 or lnC beyond +-700: rare states)
+    inline int speed(const double m, const Scale & sc, Anchor & an, double & w, double & dw) const
+    {
+        const double z = m * inv_a;
+        if (sc.eL > 1e-300 && sc.eL < 1e300 && z < 700.0)
         {
-            s.mu = mu_max;
-            s.w = (Ftr - fn * mu_max) / kdt;
-            return s;
-        }
-        // starts right of the root (h <= 0): mu_all (nothing slips), mu at w_all (all slips),
-        // mu_max; the smallest is closest
-        const double lx_all = std::log(w_all) + lnC;
-        const double mu_w = lx_all > 18.5 ? a * (0.69314718055994531 + lx_all) : a * std::asinh(std::exp(lx_all));
-        double m = std::min(std::min(mu_all, mu_w), mu_max);
-        // e^-lnC once; out of double range only for absurd states (then the log-space speed)
-        const double eL = std::exp(-lnC);
-        const bool direct = eL > 0.0 && eL < 1e300 && m * inv_a < 700.0;
-        if (mu_guess > 0.0 && mu_guess < m && Ftr - fn * mu_guess - kdt * speed_of_mu(mu_guess, lnC) < 0.0)
-            m = mu_guess;
-        double w = 0.0;   // the law's speed at the last iterate
-        for (int it = 1; it <= 200; it++)
-        {
-            const double z = m * inv_a;
-            double dw;   // the law's speed at m (w) and its derivative in mu
-            if (direct)
+            const double dz = z - an.z;
+            double S, C;
+            int calls = 0;
+            if (an.valid && std::fabs(dz) <= 0.05 && std::fabs(dz) <= 0.25 * an.z)
             {
-                // sinh and cosh from one expm1, without sinh's cancellation at small z
-                const double em = std::expm1(z), E = em + 1.0;
-                const double inv2E = 0.5 / E;
-                w = em * (em + 2.0) * inv2E * eL;
-                dw = (em * (em + 2.0) + 2.0) * inv2E * eL * inv_a;
+                const double t = dz * dz;
+                const double ch = 1.0 + t * (0.5 + t * (1.0 / 24.0 + t * (1.0 / 720.0 + t * (1.0 / 40320.0))));
+                const double sh = dz * (1.0 + t * (1.0 / 6.0 + t * (1.0 / 120.0 + t * (1.0 / 5040.0 + t * (1.0 / 362880.0)))));
+                S = an.S * ch + an.C * sh;
+                C = an.C * ch + an.S * sh;
             }
             else
             {
-                w = speed_of_mu(m, lnC);
-                const double lc = z > 20.0 ? z - 0.69314718055994531 : std::log(std::cosh(z));
-                dw = std::exp(std::min(lc - lnC, 700.0)) * inv_a;
+                // sinh and cosh from one expm1, without sinh's cancellation at small z; em/(2E) <= 1/2
+                // first, so no product overflows for z < 700
+                const double em = std::expm1(z), inv2E = 0.5 / (em + 1.0);
+                S = (em * inv2E) * (em + 2.0);
+                C = S + 2.0 * inv2E;
+                an.z = z; an.S = S; an.C = C; an.valid = true;
+                calls = 1;
+            }
+            w = S * sc.eL;
+            dw = C * sc.eL * inv_a;
+            return calls;
+        }
+        const double ls = z > 20.0 ? z - 0.69314718055994531 : std::log(std::sinh(z));
+        w = std::exp(ls - sc.lnC);
+        if (z > 20.0) { dw = w * inv_a; return 1; }
+        dw = std::exp(std::log(std::cosh(z)) - sc.lnC) * inv_a;
+        return 6;
+    }
+
+    // the (uncapped) mu at which the law slips at speed v > 0: a asinh(v e^lnC)
+    inline double mu_at_speed(const double v, const Scale & sc) const
+    {
+        if (sc.eL > 1e-300 && sc.eL < 1e300)
+        {
+            const double x = v / sc.eL;
+            if (x < 1e300) return a * std::asinh(x);
+        }
+        const double lx = std::log(v) + sc.lnC;
+        return lx > 18.5 ? a * (0.69314718055994531 + lx) : a * std::asinh(std::exp(lx));
+    }
+
+    struct Slip { double mu, w; int iterations, calls; };
+
+    // implicit friction of one contact (see the header): Ftr >= 0 [N], fn = |Fn| [N], kdt > 0
+    // [N s/m], the scale of the state the step ends in, mu_guess a start (e.g. |F| of the last step
+    // over fn; any value: one left of the root is safe, below), an anchor (kept across calls of
+    // the same contact-step).
+    //  - fn = 0 (or a frictionless pair): the model's own fn -> 0+ limit, mu = 0 and w = Ftr/kdt
+    //    (the slider carries nothing: spring and dashpot let go together).
+    //  - Starts: h is concave and decreasing, so Newton from a point right of the root (h <= 0)
+    //    decreases monotonically to it, and one step from a point left of it lands right of it
+    //    (the tangent lies above h), and <= mu_all (h' <= -fn). The bounds right of the root are
+    //    mu_all = Ftr/fn (nothing slips) and mu_w, the law's mu at w_all = Ftr/kdt (all slips); mu_w
+    //    (an asinh) is formed only when an iterate lies right of it (w > w_all), which also keeps
+    //    every evaluated w finite. mu_max is the cap: where an iterate at mu_max has h >= 0, the
+    //    root of the capped law is mu_max.
+    //  - Stop: from right starts the error after a step is <= step^2 / (2a) (h''/h' <= 1/a), so a
+    //    step with step^2 <= 5e-17 a mu leaves mu within 1e-16 relative of the root. The contact's
+    //    force is |F| = fn mu (to round-off of mu in every regime; Ftr - kdt w would carry the
+    //    round-off of Ftr when nearly all of it slips off), and Ftr - kdt w = fn mu to round-off.
+    //  - mu_w = 0 (e^lnC below the double range: B/A >> 1 and a young state): mu is 0 to double
+    //    precision and w = w_all.
+    inline Slip solve(const double Ftr, const double fn, const double kdt, const Scale & sc,
+                      const double mu_guess, Anchor & an) const
+    {
+        Slip s = { 0.0, 0.0, 0, 0 };
+        if (!(Ftr > 0.0)) return s;
+        const double w_all = Ftr / kdt;
+        if (frictionless || !(fn > 0.0)) { s.w = w_all; return s; }
+        const double mu_all = Ftr / fn;
+        double hi = mu_all < mu_max ? mu_all : mu_max;
+        bool bounded = false;   // hi <= mu_w
+        double m = mu_guess > 0.0 && mu_guess < hi ? mu_guess : hi;
+        for (int it = 1; it <= 100; it++)
+        {
+            double w, dw;
+            s.calls += speed(m, sc, an, w, dw);
+            s.iterations = it;
+            if (!(w <= w_all) && !bounded)
+            {
+                // right of mu_w (or w out of range): restart from the all-slip bound
+                bounded = true;
+                const double mu_w = mu_at_speed(w_all, sc);
+                s.calls += 1;
+                if (mu_w < hi) hi = mu_w;
+                if (!(hi > 0.0)) { s.w = w_all; return s; }
+                if (m > hi) { m = hi; continue; }
             }
             const double h = Ftr - fn * m - kdt * w;
+            if (h >= 0.0 && m >= mu_max)
+            {
+                s.mu = mu_max;
+                s.w = (Ftr - fn * mu_max) / kdt;
+                return s;
+            }
             const double hp = -fn - kdt * dw;
-            double mn = m - h / hp;           // h <= 0, hp < 0: mn <= m
+            double mn = m - h / hp;
+            if (mn > hi) mn = hi;
             if (!(mn > 0.0)) mn = 0.0;
-            s.iterations = it;
-            // converged: the last step moved mu by <= 1e-15 relative, so w (the law's speed at m,
-            // accurate also when w kdt << Ftr) is the speed at the root to the same order
-            if (!(mn < m) || m - mn <= 1e-15 * m) { m = mn < m ? mn : m; break; }
+            const double step = mn - m;
+            if (step * step <= a_stop * m || it == 100)
+            {
+                s.mu = mn;
+                // w to first order at mn (the law: relative round-off ~eps (1 + mu/a), from mu's),
+                // or from the balance (eps Ftr/(kdt w)), whichever is the more accurate; the
+                // caller's |F| = fn mu. Either way Ftr - kdt w = fn mu to eps Ftr
+                const double wl = w + dw * step;
+                s.w = kdt * wl * (mn + a) < a * Ftr ? wl : (Ftr - fn * mn) / kdt;
+                break;
+            }
             m = mn;
         }
-        s.mu = m;
-        // the caller takes |Ft| = Ftr - kdt w: the force balance holds to round-off of Ftr
-        s.w = w;
         if (!(s.w > 0.0)) s.w = 0.0;
         if (s.w > w_all) s.w = w_all;
         return s;
+    }
+
+    // the same from lnC alone (tests and one-off calls)
+    inline Slip solve(const double Ftr, const double fn, const double kdt, const double lnC,
+                      const double mu_guess) const
+    {
+        Scale sc; sc.lnC = lnC; sc.eL = std::exp(-lnC);
+        Anchor an;
+        return solve(Ftr, fn, kdt, sc, mu_guess, an);
+    }
+
+    // One contact-step: the slip speed w, mu and the state the step ends in. theta_old = 0: a new
+    // contact (state at steady state of max(vrel, v_init)); vrel = |relative tangential velocity|.
+    // w and theta(w) by fixed point from w = vrel: theta moves by ~ w dt/(dc + w tc) per step, so
+    // the second solve (at theta(w1)) changes w by O(dt/dc) relative and a third is not needed; it
+    // is skipped when theta(w1) = theta(vrel) to 1e-12 relative (mu by < b 1e-12). The stored state
+    // is theta stepped at the final w (mu used theta(w1); they differ by O(dt/dc) of the step's
+    // change). Fn = 0 (fn -> 0+): mu = 0, w = Ftr/kdt, and the state steps at that w (a new contact
+    // stays new until it carries a normal force).
+    struct Step { double mu, w, theta; int iterations, calls; };
+    inline Step contact_step(const double theta_old, const double vrel, const double Ftr, const double fn,
+                             const double kdt, const double dt, const double mu_guess) const
+    {
+        Step r = { 0.0, 0.0, theta_old, 0, 0 };
+        const bool fresh = !(theta_old > 0.0);
+        if (frictionless || !(fn > 0.0))
+        {
+            r.w = Ftr > 0.0 ? Ftr / kdt : 0.0;
+            if (!frictionless && !fresh) r.theta = step(theta_old, r.w, dt);
+            return r;
+        }
+        const double theta1 = fresh ? theta_init(vrel) : step(theta_old, vrel, dt);
+        const Scale sc1 = scale(theta1);
+        Anchor an;
+        Slip sl = solve(Ftr, fn, kdt, sc1, mu_guess, an);
+        r.iterations = sl.iterations;
+        r.calls = sl.calls + 2 + (fresh ? 0 : step_calls(vrel, dt));
+        double theta = theta1;
+        if (!fresh)
+        {
+            const double theta_w = step(theta_old, sl.w, dt);
+            r.calls += step_calls(sl.w, dt);
+            if (std::fabs(theta_w - theta1) > 1e-12 * theta1)
+            {
+                const Scale sc2 = rescale(sc1, theta1, theta_w, r.calls);
+                sl = solve(Ftr, fn, kdt, sc2, sl.mu, an);
+                r.iterations += sl.iterations;
+                r.calls += sl.calls + step_calls(sl.w, dt);
+                theta = step(theta_old, sl.w, dt);
+            }
+            else theta = theta_w;
+        }
+        r.mu = sl.mu; r.w = sl.w; r.theta = theta;
+        return r;
     }
 
     // the unregularised log form (reference for tests and docs; -inf at v = 0)
@@ -203,15 +345,27 @@ struct RateStateLaw
     // state of a new contact whose first slip speed is v
     inline double theta_init(const double v) const { return dc / (v > v_init ? v : v_init); }
 
-    // exact update of theta over dt at constant slip speed v
+    // exact update of theta over dt at constant slip speed v:
+    //   theta + x P(x) (dc/v - theta),  x = v dt/(dc + v tc),  x P(x) = 1 - e^-x;
+    // for x < 1e-3 (every step of the campaign's slip-time law: x <= dt/tc) P by its series to x^5
+    // (relative x^6/5040 < 2e-22), written with x (dc/v - theta) = dt (dc - v theta)/(dc + v tc),
+    // finite at v -> 0
     inline double step(const double theta, const double v, const double dt) const
     {
         const double denom = dc + v * tc;
         const double x = v * dt / denom;
-        if (x < 1e-12)   // v ~ 0: first order, error O(x^2) relative
-            return theta + dt * (dc - v * theta) / denom;
-        return theta - std::expm1(-x) * (dc / v - theta);
+        if (x < 1e-3)
+        {
+            const double P = 1.0 + x * (-0.5 + x * (1.0 / 6.0 + x * (-1.0 / 24.0 + x * (1.0 / 120.0 - x / 720.0))));
+            return theta + dt * (dc - v * theta) / denom * P;
+        }
+        if (x < 1.0) return theta - std::expm1(-x) * (dc / v - theta);
+        // the state forgets theta: the sum of two positive parts (theta - (theta - dc/v) cancels)
+        const double e = std::exp(-x);
+        return theta * e + dc / v * (1.0 - e);
     }
+    // transcendental calls of step() (for the cost count of contact_step)
+    inline int step_calls(const double v, const double dt) const { return v * dt < 1e-3 * (dc + v * tc) ? 0 : 1; }
 };
 
 // parameter check shared by the engine and the unit test; returns NULL when fine

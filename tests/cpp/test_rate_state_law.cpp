@@ -28,6 +28,7 @@
 #include "rate_state_law.h"
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 
 static int passed = 0, failed = 0;
 
@@ -39,12 +40,152 @@ static void check(bool ok, const char *what, double got, double want)
 
 static bool rel(double got, double want, double tol) { return std::fabs(got - want) <= tol * std::fabs(want); }
 
+// ---- the reference: solve(), step() and the engine's two passes as they were at af7c740 (before
+// issue 27 section 4), kept verbatim but for L. in front of the law's members ----
+namespace Old {
+typedef Iceshear::RateStateLaw Law;
+struct Slip { double mu, w; int iterations; };
+static double speed_of_mu(const Law & L, const double m, const double lnC)
+{
+    const double z = m * L.inv_a;
+    const double ls = z > 20.0 ? z - 0.69314718055994531 : std::log(std::sinh(z));
+    return std::exp(std::min(ls - lnC, 700.0));
+}
+static Slip solve(const Law & L, const double Ftr, const double fn, const double kdt, const double lnC,
+                  const double mu_guess)
+{
+    const double a = L.a, mu_max = L.mu_max, inv_a = L.inv_a;
+    Slip s = { 0.0, 0.0, 0 };
+    if (!(Ftr > 0.0)) return s;
+    if (L.frictionless || !(fn > 0.0)) { s.w = Ftr / kdt; return s; }
+    const double w_all = Ftr / kdt;
+    const double mu_all = Ftr / fn;
+    if (mu_all >= mu_max && Ftr - kdt * speed_of_mu(L, mu_max, lnC) >= fn * mu_max)
+    {
+        s.mu = mu_max;
+        s.w = (Ftr - fn * mu_max) / kdt;
+        return s;
+    }
+    const double lx_all = std::log(w_all) + lnC;
+    const double mu_w = lx_all > 18.5 ? a * (0.69314718055994531 + lx_all) : a * std::asinh(std::exp(lx_all));
+    double m = std::min(std::min(mu_all, mu_w), mu_max);
+    const double eL = std::exp(-lnC);
+    const bool direct = eL > 0.0 && eL < 1e300 && m * inv_a < 700.0;
+    if (mu_guess > 0.0 && mu_guess < m && Ftr - fn * mu_guess - kdt * speed_of_mu(L, mu_guess, lnC) < 0.0)
+        m = mu_guess;
+    double w = 0.0;
+    for (int it = 1; it <= 200; it++)
+    {
+        const double z = m * inv_a;
+        double dw;
+        if (direct)
+        {
+            const double em = std::expm1(z), E = em + 1.0;
+            const double inv2E = 0.5 / E;
+            w = em * (em + 2.0) * inv2E * eL;
+            dw = (em * (em + 2.0) + 2.0) * inv2E * eL * inv_a;
+        }
+        else
+        {
+            w = speed_of_mu(L, m, lnC);
+            const double lc = z > 20.0 ? z - 0.69314718055994531 : std::log(std::cosh(z));
+            dw = std::exp(std::min(lc - lnC, 700.0)) * inv_a;
+        }
+        const double h = Ftr - fn * m - kdt * w;
+        const double hp = -fn - kdt * dw;
+        double mn = m - h / hp;
+        if (!(mn > 0.0)) mn = 0.0;
+        s.iterations = it;
+        if (!(mn < m) || m - mn <= 1e-15 * m) { m = mn < m ? mn : m; break; }
+        m = mn;
+    }
+    s.mu = m;
+    s.w = w;
+    if (!(s.w > 0.0)) s.w = 0.0;
+    if (s.w > w_all) s.w = w_all;
+    return s;
+}
+// tangential_model_rate_state.h at af7c740 for fn > 0: returns the solve and the stored theta.
+// With the law's step() of now (the same update, to round-off, but for x = v dt/(dc + v tc) >= 1,
+// where af7c740's theta - expm1(-x) (dc/v - theta) lost up to ulp(theta_old)/theta), so that the
+// comparison is of the solve
+static Slip contact_step(const Law & L, const double theta_old, const double vrel, const double Ftr,
+                         const double fn, const double kdt, const double dt, double & theta_stored)
+{
+    const bool fresh = !(theta_old > 0.0);
+    double theta = fresh ? L.theta_init(vrel) : L.step(theta_old, vrel, dt);
+    double lnC = L.ln_scale(theta);
+    Slip sl = solve(L, Ftr, fn, kdt, lnC, L.mu_of_lx(std::log(vrel) + lnC));
+    if (!fresh)
+    {
+        const double theta_w = L.step(theta_old, sl.w, dt);
+        if (std::fabs(theta_w - theta) > 1e-12 * theta)
+        {
+            theta = theta_w;
+            lnC = L.ln_scale(theta);
+            sl = solve(L, Ftr, fn, kdt, lnC, sl.mu);
+        }
+    }
+    theta_stored = theta;
+    return sl;
+}
+}
+
+// a reproducible uniform deviate in [0, 1) (splitmix64), and log-uniform draws
+static unsigned long long rng_state = 0x2701u;
+static double uniform()
+{
+    unsigned long long z = (rng_state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (z >> 11) * (1.0 / 9007199254740992.0);
+}
+static double log_uniform(double lo, double hi) { return lo * std::pow(hi / lo, uniform()); }
+
+// |mu - min(a asinh(w e^lnC), mu_max)| relative to mu, in log space where w e^lnC leaves the range
+static double law_residual(const Iceshear::RateStateLaw & L, double mu, double w, double lnC)
+{
+    if (!(w > 0.0)) return mu == 0.0 ? 0.0 : 1.0;
+    const double eL = std::exp(-lnC);   // the law as the solve sees it (eL carries eps |lnC|)
+    if (eL > 1e-300 && eL < 1e300 && w / eL < 1e300) return std::fabs(std::min(L.a * std::asinh(w / eL), L.mu_max) - mu) / (mu > 0.0 ? mu : 1e-300);
+    const double lx = std::log(w) + lnC;
+    double m = lx > 18.5 ? L.a * (0.69314718055994531 + lx) : L.a * std::asinh(std::exp(lx));
+    if (m > L.mu_max) m = L.mu_max;
+    return std::fabs(m - mu) / (mu > 0.0 ? mu : 1e-300);
+}
+
+// the root of h(mu) = Ftr - fn mu - kdt sinh(mu/a) e^-lnC, capped at mu_max, by bisection in long
+// double (e^-lnC formed in double, as the solve sees it); for eL in double range
+static long double root_ld(const Iceshear::RateStateLaw & L, double F, double fn, double kdt, double lnC)
+{
+    const long double eL = std::exp(-lnC);
+    long double lo = 0.0L, hi = std::min((long double)F / fn, (long double)L.mu_max);
+    if (F - fn * hi - kdt * std::sinh(hi / (long double)L.a) * eL >= 0.0L) return hi;
+    for (int q = 0; q < 200; q++) {
+        const long double mid = 0.5L * (lo + hi);
+        if (F - fn * mid - kdt * std::sinh(mid / (long double)L.a) * eL > 0.0L) lo = mid; else hi = mid;
+    }
+    return 0.5L * (lo + hi);
+}
+
+// theta after dt at constant v, in long double: theta + (1 - e^-x)/x dt (dc - v theta)/(dc + v tc),
+// for x >= 1 theta e^-x + dc/v (1 - e^-x) (no cancellation)
+static double exact_step(const Iceshear::RateStateLaw & L, double theta, double v, double dt)
+{
+    const long double denom = (long double)L.dc + (long double)v * L.tc;
+    const long double x = (long double)v * dt / denom;
+    if (x >= 1.0L) { const long double e = std::exp(-x); return (double)(theta * e + (long double)L.dc / v * (1.0L - e)); }
+    const long double P = x > 0.0L ? -std::expm1(-x) / x : 1.0L;
+    return (double)(theta + P * dt * ((long double)L.dc - (long double)v * theta) / denom);
+}
+
 int main()
 {
     const double mu0 = 0.872, A = 0.310, B = 0.382, V0 = 1e-3, Dc = 1e-5, tc = 10.0;
     const Iceshear::RateStateLaw aging(mu0, A, B, V0, Dc, tc, 0, 1e300, 1e-6);
     const Iceshear::RateStateLaw slipt(mu0, A, B, V0, Dc, tc, 1, 1e300, 1e-6);
-    char what[96];
+    char what[160];
 
     // aging law ignores tc
     check(aging.tc == 0.0 && slipt.tc == tc, "law switch sets tc", aging.tc, 0.0);
@@ -191,6 +332,204 @@ int main()
         check(f0.mu == 0.0 && rel(f0.w, 2.0 / 16.0, 1e-15), "solve: Fn = 0", f0.w, 2.0 / 16.0);
         const Iceshear::RateStateLaw::Slip c = capped.solve(1e4, 1.0, 16.0, capped.ln_scale(1.0), 0.5);
         check(c.mu == 1.5 && rel(c.w, (1e4 - 1.5) / 16.0, 1e-15), "solve: at the cap", c.w, (1e4 - 1.5) / 16.0);
+    }
+
+    // ---- issue 27 section 1: what a user's parameters reach ----
+    // steady sliding at V0 for a small direct effect: theta = Dc/V0 (steady state of V0), so the law
+    // gives mu_ss(V0) = A asinh(exp(mu0/A)/2) (= mu0 to A exp(-2 mu0/A): to round-off below A = 0.05);
+    // a contact whose trial force is Fn mu_ss + kdt V0 must slip at V0 with that mu. Until issue 27
+    // the direct path overflowed (em (em + 2)) above mu/A ~ 355: w = 0, mu = 0 for A <= 0.002.
+    {
+        const double As[] = {1e-4, 3e-4, 1e-3, 0.002, 0.00245, 0.003, 0.01, 0.05, 0.1, 0.31, 0.5};
+        for (double mmax : {5.0, 1e300})
+            for (double a_ : As) {
+                const Iceshear::RateStateLaw L(mu0, a_, a_, V0, Dc, tc, 0, mmax, 1e-6);
+                const double th = Dc / V0, lnC = L.ln_scale(th);
+                const double mss = mu0 / a_ > 40.0 ? mu0 : a_ * std::asinh(0.5 * std::exp(mu0 / a_));
+                for (double kdt : {16.0, 1e4}) for (double fn : {1e-3, 1.0, 1e3}) {
+                    const double F = fn * mss + kdt * V0;
+                    for (double guess : {0.0, 0.5 * mss, mss, 2.0 * mss}) {
+                        const Iceshear::RateStateLaw::Slip s = L.solve(F, fn, kdt, lnC, guess);
+                        std::snprintf(what, sizeof what, "steady at V0, A=%g mu_max=%g kdt=%g fn=%g g=%g: mu", a_, mmax, kdt, fn, guess);
+                        check(rel(s.mu, mss, 1e-9), what, s.mu, mss);
+                        // w: the law's speed at mu, d ln w / d mu = 1/A: 1e-9 A^-1 relative covers mu's tolerance
+                        std::snprintf(what, sizeof what, "steady at V0, A=%g mu_max=%g kdt=%g fn=%g g=%g: w", a_, mmax, kdt, fn, guess);
+                        check(rel(s.w, V0, 1e-9 + 1e-12 / a_), what, s.w, V0);
+                        check(std::fabs(mss - mu0) <= a_ * std::exp(-2.0 * mu0 / a_) + 1e-15, "mu_ss(V0) = mu0 within the regularisation", mss, mu0);
+                    }
+                }
+            }
+        // the cap with a small A: a contact driven far past mu_max = 0.8 < mu0 (the law's speed at 0.8
+        // is sinh(400) e^-lnC ~ e^-42 m/s) slips at the cap
+        const Iceshear::RateStateLaw L(mu0, 0.002, 0.002, V0, Dc, tc, 0, 0.8, 1e-6);
+        const Iceshear::RateStateLaw::Slip s = L.solve(100.0, 1.0, 16.0, L.ln_scale(Dc / V0), 0.5);
+        check(s.mu == 0.8 && rel(s.w, (100.0 - 0.8) / 16.0, 1e-15), "A = 0.002: capped at mu_max", s.mu, 0.8);
+        // absurd forces stay finite: Ftr = 1e300 with mu_max = 1e300
+        const Iceshear::RateStateLaw H(mu0, 0.002, 0.002, V0, Dc, tc, 0, 1e300, 1e-6);
+        for (double F : {1e-300, 1e-10, 1.0, 1e10, 1e300}) {
+            const Iceshear::RateStateLaw::Slip t = H.solve(F, 1.0, 16.0, H.ln_scale(Dc / V0), 0.5);
+            const double bal = F - 16.0 * t.w - t.mu;
+            std::snprintf(what, sizeof what, "A = 0.002, mu_max = 1e300, Ftr = %g: finite and balanced", F);
+            check(std::isfinite(t.mu) && std::isfinite(t.w) && t.w >= 0.0 && std::fabs(bal) <= 1e-12 * F, what, bal, 0.0);
+        }
+    }
+    // underflow of e^lnC (B/A >> 1, a young state: lnC < -745): mu(w) ~ A w e^lnC is ~0 at any
+    // speed the contact can reach, so the root is mu ~ 0, w = Ftr/kdt (all the force lets go).
+    // Until issue 27 mu at the bound underflowed to 0 and the solve returned w = 0 (the contact kept
+    // its whole trial force)
+    {
+        const Iceshear::RateStateLaw L(mu0, 0.01, 1.0, V0, Dc, tc, 0, 5.0, 1e-6);
+        for (double th : {1e-9 * Dc / V0, 1e-6 * Dc / V0, 1e-4 * Dc / V0, 1e-3 * Dc / V0}) {
+            const double lnC = L.ln_scale(th);
+            for (double F : {1e-6, 1.0, 1e3}) for (double kdt : {1e-3, 16.0, 1e4}) {
+                const Iceshear::RateStateLaw::Slip s = L.solve(F, 1.0, kdt, lnC, 0.5);
+                // mu of the law at w, in log space (w e^lnC may be below the double range)
+                const double lx = std::log(s.w) + lnC;
+                const double mu_w = lx > 18.5 ? 0.01 * (0.69314718055994531 + lx) : 0.01 * std::asinh(std::exp(lx));
+                const double bal = F - kdt * s.w - s.mu;
+                std::snprintf(what, sizeof what, "young state lnC = %.4g, F = %g, kdt = %g: balance and law", lnC, F, kdt);
+                check(s.w > 0.0 && std::fabs(bal) <= 1e-12 * F && std::fabs(mu_w - s.mu) <= 1e-12 * s.mu + 1e-300, what, s.w, F / kdt);
+            }
+        }
+    }
+
+    // ---- issue 27 section 4: the solve against the reference (af7c740), forces to 1e-12 ----
+    // the force a contact exerts: |F| = fn mu now, Ftr - kdt w in the reference. Both solves converge
+    // to the same root, so they agree to round-off: |dF| <= 1e-12 |F| + 1e-14 Ftr (1 + mu/a). The
+    // second term is the reference's own error where nearly all of Ftr slips off (|F| << Ftr): its
+    // Ftr - kdt w carries the round-off of Ftr, and it stops at a step of 1e-15 mu returning w of the
+    // iterate before, off by up to kdt w'(mu) 1e-15 mu <= 1e-15 Ftr (mu/a) coth(mu/a); those cases
+    // are checked against a long double root below
+    {
+        double worst = 0.0; int worst_it = 0, worst_calls = 0, n = 0;
+        const double loads[] = {1e-6, 0.2, 0.8, 1.0, 1.03, 1.2, 3.0, 40.0};
+        const double kdts[] = {1e-3, 16.0, 1e4};
+        const double thetas[] = {1e-4, 1e-1, 1.0, 1e3};
+        for (double F : loads) for (double kdt : kdts) for (double th : thetas)
+            for (double guess : {0.0, 0.5, 1.0, 2.0}) {
+                const double lnC = aging.ln_scale(th);
+                const Iceshear::RateStateLaw::Slip s = aging.solve(F, 1.0, kdt, lnC, guess);
+                const Old::Slip o = Old::solve(aging, F, 1.0, kdt, lnC, guess);
+                const double Fn_ = 1.0 * s.mu, Fo_ = F - kdt * o.w;
+                const double d = std::fabs(Fn_ - Fo_) / (1e-12 * std::fabs(Fo_) + 1e-14 * F * (1.0 + s.mu / A));
+                worst = std::max(worst, d); n++;
+                worst_it = std::max(worst_it, s.iterations); worst_calls = std::max(worst_calls, s.calls);
+            }
+        std::printf("  384 unit cases vs af7c740: max |dF| / (1e-12 |F| + 1e-14 Ftr (1 + mu/a)) = %.3g; new solve <= %d iterations, <= %d calls\n",
+                    worst, worst_it, worst_calls);
+        check(n == 384 && worst <= 1.0, "384 unit cases: force equal to af7c740's", worst, 1.0);
+        check(worst_it <= 12, "384 unit cases: <= 12 iterations", worst_it, 12);
+    }
+    // random cases over the ranges of ../shared/notes/code-review-2.md and beyond (A 0.003..0.5,
+    // B/A 0..3, both laws, any start), single solves and whole contact-steps (two passes)
+    {
+        double worst = 0.0, worst_step = 0.0, worst_theta = 0.0, worst_bal = 0.0, worst_law = 0.0;
+        double worst_ld = 0.0, worst_ref_err = 0.0;
+        int beyond = 0;
+        int worst_it = 0, worst_calls = 0, worst_step_it = 0, worst_step_calls = 0, skipped = 0;
+        const int N = 200000;
+        for (int k = 0; k < N; k++) {
+            const bool campaign = k % 2 == 0;
+            const double a_ = campaign ? A : log_uniform(0.003, 0.5);
+            const double b_ = campaign ? B : a_ * 3.0 * uniform();
+            const int lw = k % 4 < 2 ? 0 : 1;
+            const Iceshear::RateStateLaw L(mu0, a_, b_, V0, Dc, tc, lw, k % 8 == 7 ? 1.5 : 5.0, 1e-6);
+            const double F = log_uniform(1e-8, 1e4), fn = log_uniform(1e-6, 1e4), kdt = log_uniform(1e-4, 1e5);
+            const double th = log_uniform(1e-6, 1e4), lnC = L.ln_scale(th);
+            const double root_guess = F / fn * log_uniform(0.3, 3.0);
+            const double guess = k % 3 == 0 ? 0.0 : root_guess;
+            const Iceshear::RateStateLaw::Slip s = L.solve(F, fn, kdt, lnC, guess);
+            const Old::Slip o = Old::solve(L, F, fn, kdt, lnC, guess);
+            const double Fs = fn * s.mu, Fo_ = F - kdt * o.w;
+            // the reference is valid where its own balance holds (it overflows for mu/a > 355)
+            if (std::fabs(Fo_ - fn * o.mu) > 1e-12 * F) { skipped++; continue; }
+            if (std::fabs(Fs - Fo_) > 1e-12 * std::fabs(Fo_)) {
+                // beyond 1e-12: where nearly all of Ftr slips off, the reference's Ftr - kdt w carries
+                // the round-off of Ftr; the new |F| = fn mu is then checked against a long double root
+                beyond++;
+                const double e = std::exp(-lnC);
+                if (e > 1e-300 && e < 1e300 && s.mu / a_ < 700.0) {
+                    const long double Fx = fn * root_ld(L, F, fn, kdt, lnC);
+                    worst_ld = std::max(worst_ld, (double)(std::fabs(Fs - Fx) / Fx));
+                    worst_ref_err = std::max(worst_ref_err, (double)(std::fabs(Fo_ - Fx) / F));
+                }
+            }
+            worst = std::max(worst, std::fabs(Fs - Fo_) / (1e-12 * std::fabs(Fo_) + 1e-14 * F * (1.0 + s.mu / a_)));
+            worst_bal = std::max(worst_bal, std::fabs(F - kdt * s.w - fn * s.mu) / F);
+            worst_law = std::max(worst_law, law_residual(L, s.mu, s.w, lnC) / (1.0 + s.mu / a_));
+            worst_it = std::max(worst_it, s.iterations); worst_calls = std::max(worst_calls, s.calls);
+            // a whole contact-step of a contact of age theta (or a new one) slipping at vrel
+            const double th_old = k % 5 == 0 ? 0.0 : th, vrel = log_uniform(1e-9, 1.0), dt = log_uniform(1e-7, 1e-4);
+            double th_ref;
+            const Old::Slip os = Old::contact_step(L, th_old, vrel, F, fn, kdt, dt, th_ref);
+            const double Fos = F - kdt * os.w;
+            if (std::fabs(Fos - fn * os.mu) > 1e-12 * F) { skipped++; continue; }
+            const Iceshear::RateStateLaw::Step ns = L.contact_step(th_old, vrel, F, fn, kdt, dt, root_guess);
+            worst_step = std::max(worst_step, std::fabs(fn * ns.mu - Fos) / (1e-12 * std::fabs(Fos) + 1e-14 * F * (1.0 + ns.mu / a_)));
+            worst_step_it = std::max(worst_step_it, ns.iterations); worst_step_calls = std::max(worst_step_calls, ns.calls);
+            // the stored state is theta stepped at the final w (exact update, in long double)
+            const double th_want = th_old > 0.0 ? exact_step(L, th_old, ns.w, dt) : L.theta_init(vrel);
+            worst_theta = std::max(worst_theta, std::fabs(ns.theta - th_want) / th_want);
+        }
+        std::printf("  %d random solves vs af7c740 (%d skipped: the reference overflows): max |dF|/(1e-12 |F| + 1e-14 Ftr (1 + mu/a)) = %.3g"
+                    " (one solve), %.3g (contact-step); balance %.3g Ftr; theta vs exact step at w %.3g;"
+                    " law %.3g; <= %d iterations / %d calls per solve, <= %d / %d per contact-step\n",
+                    N, skipped, worst, worst_step, worst_bal, worst_theta, worst_law, worst_it, worst_calls, worst_step_it, worst_step_calls);
+        check(skipped < N / 100, "random: the reference valid in > 99 % of the cases", skipped, N / 100);
+        std::printf("  %d of them beyond 1e-12 |F| (|F| << Ftr): new |F| vs a long double root %.3g relative; the reference's"
+                    " error there up to %.3g Ftr\n", beyond, worst_ld, worst_ref_err);
+        check(worst <= 1.0, "random solves: force equal to af7c740's", worst, 1.0);
+        check(worst_ld <= 1e-13, "random: where the reference is off, the new |F| = the long double root to 1e-13", worst_ld, 1e-13);
+        check(worst_step <= 1.0, "random contact-steps: force equal to af7c740's", worst_step, 1.0);
+        check(worst_bal <= 2e-15, "random: Ftr - kdt w = fn mu to round-off of Ftr", worst_bal, 2e-15);
+        // mu = the law at w to the round-off that w carries: eps (1 + mu/a) relative in w, a
+        // tanh(mu/a) of that in mu
+        check(worst_law <= 1e-14, "random: mu = a asinh(w e^lnC) to round-off", worst_law, 1e-14);
+        check(worst_theta <= 1e-14, "random: stored theta = theta stepped at the final w", worst_theta, 1e-14);
+        check(worst_it <= 12 && worst_step_it <= 24, "random: iterations bounded (12 per solve)", worst_it, 12);
+    }
+    // the state update against long double, over x = v dt/(dc + v tc) from 1e-20 to 1e6
+    {
+        double worst = 0.0;
+        for (int k = 0; k < 100000; k++) {
+            const Iceshear::RateStateLaw & L = k % 2 ? slipt : aging;
+            const double th = log_uniform(1e-9, 1e6), v = log_uniform(1e-20, 1e3), dt = log_uniform(1e-9, 1.0);
+            const double want = exact_step(L, th, v, dt);
+            worst = std::max(worst, std::fabs(L.step(th, v, dt) - want) / want);
+        }
+        std::printf("  state update vs long double: max relative error %.3g\n", worst);
+        check(worst <= 5e-15, "step() to a few ulp for any x", worst, 5e-15);
+    }
+    // the cost along a trajectory: a 1-D contact (spring kt, dashpot gt, slider) driven at a speed
+    // that steps by decades every 2000 steps, dt = 5e-6 s (the campaign's small-block step), the
+    // campaign's law; warm start |F_o|/Fn as the engine. Calls = log, exp, expm1, asinh (the
+    // reference made 26-29 per contact-step, ../shared/notes/code-review-2.md)
+    {
+        const Iceshear::RateStateLaw L(mu0, A, B, V0, 1e-5, 10.0, 1, 5.0, 1e-6);
+        const double kt = 2e6, gt = 30.0, dt = 5e-6, fn = 10.0, kdt = kt * dt + gt;
+        double S = 0.0, F = 0.0, th = 0.0, calls = 0.0, worst_dF = 0.0;
+        int steps = 0, max_calls = 0;
+        double S_ref = 0.0, th_ref = 0.0;
+        const double speeds[] = {1e-4, 1e-3, 1e-2, 1e-5, 1e-3, 1e-6, 1e-4};
+        for (double v : speeds)
+            for (int k = 0; k < 2000; k++) {
+                // the new solve
+                const double Str = S + v * dt, Ftr = kt * Str + gt * v;
+                const Iceshear::RateStateLaw::Step ns = L.contact_step(th, v, Ftr, fn, kdt, dt, F / fn);
+                F = fn * ns.mu; S = Str - ns.w * dt; th = ns.theta;
+                calls += ns.calls; steps++; max_calls = std::max(max_calls, ns.calls);
+                // the reference on its own trajectory (theta stored at w1): forces within 1e-6
+                const double Str_r = S_ref + v * dt, Ftr_r = kt * Str_r + gt * v;
+                double th_next;
+                const Old::Slip os = Old::contact_step(L, th_ref, v, Ftr_r, fn, kdt, dt, th_next);
+                S_ref = Str_r - os.w * dt; th_ref = th_next;
+                worst_dF = std::max(worst_dF, std::fabs(F - (Ftr_r - kdt * os.w)) / (Ftr_r - kdt * os.w));
+            }
+        std::printf("  trajectory (%d contact-steps): %.2f transcendental calls per contact-step (max %d); |F| vs the reference's own trajectory %.2g relative\n",
+                    steps, calls / steps, max_calls, worst_dF);
+        check(calls / steps <= 4.0, "trajectory: <= 4 transcendental calls per contact-step on average", calls / steps, 4.0);
+        // the stored theta differs from the reference's theta(w1) at O(dt/dc) of the step's change
+        check(worst_dF <= 1e-6, "trajectory: |F| within 1e-6 of the reference trajectory", worst_dF, 1e-6);
     }
 
     // parameter checks

@@ -526,7 +526,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
         double wa;
         const double w = contact_weight(sidata.is_wall, sidata.j, nlocal, sidata.area_ratio, wa);
         const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-        const double e_spring = 0.5 * cs.Ft_spring * cs.Ft_spring / kt;
+        const double e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
         tally.elastic_t[kind] += wa * e_spring;
         if (update_history)
         {

@@ -128,6 +128,14 @@ namespace ContactModels
           PairConstants & c = pairs[i*(ntypes+1)+j];
           c.kn = E_n[i][j] * thickness;
           c.kt = E_t[i][j] * thickness;
+          if (!(c.kt > 0.0))
+          {
+            // k_t = 0: no tangential spring (its energy would be 0/0)
+            char buf[256];
+            snprintf(buf, sizeof(buf), "model evp: tangentialStiffness must be > 0 Pa (got %g for types %d %d)",
+                     E_t[i][j], i, j);
+            error->all(FLERR, buf);
+          }
           c.sqrt_kn = sqrt(c.kn);
           c.sqrt_kt = sqrt(c.kt);
           c.half_inv_kn = 0.5 / c.kn;

@@ -34,9 +34,9 @@
    fix wall/gran model <n-model> tangential rate_state ...
 
    Same incremental (history) spring as `tangential history` and
-   `tangential rate_dependent`; the Coulomb limit is |Ft| <= mu(v, theta) Fn
-   with v = |relative tangential velocity at the contact point| and theta
-   evolved every step by the aging law or the critical-slip-time law
+   `tangential rate_dependent`, in series with a slider that slips at speed w
+   with |Ft| = mu(w, theta) Fn, solved implicitly per step; theta evolved
+   every step at w by the aging law or the critical-slip-time law
    (rate_state_law.h, docs/commands/tangential_model_rate_state.md).
 
    Parameters (fix property/global):
@@ -226,52 +226,28 @@ namespace ContactModels
         const Iceshear::RateStateLaw & rs = law[sidata.itype*(ntypes+1)+sidata.jtype];
         const double fn = fabs(sidata.Fn);
         double * const theta_h = &sidata.contact_history[theta_offset];
-
-        if (rs.frictionless || !(fn > 0.0))
-        {
-            // no friction to solve for (a frictionless pair, or no normal force): history's
-            // Coulomb step with mu = 0 -- the spring lets go, its energy booked as slip work
-            const double shrmag_old_sq = shear[0]*shear[0] + shear[1]*shear[1] + shear[2]*shear[2];
-            const Iceshear::CoulombStep cs = Iceshear::coulomb_step(sidata, S, shrmag_old_sq, kt, 0.0,
-                                                                    Iceshear::ZeroFriction(), true);
-            shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2]; *theta_h = 0.0;
-            Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,
-                                                 dt, true, atom->x);
-            return;
-        }
         const double Ftr_v[3] = { -kt*S[0] - gt*vtr[0], -kt*S[1] - gt*vtr[1], -kt*S[2] - gt*vtr[2] };
         const double Ftr = sqrt(Ftr_v[0]*Ftr_v[0] + Ftr_v[1]*Ftr_v[1] + Ftr_v[2]*Ftr_v[2]);
         const double kdt = kt*dt + gt;
+        const double Fo_mag = sqrt(Fo[0]*Fo[0] + Fo[1]*Fo[1] + Fo[2]*Fo[2]);
 
-        // state: a new contact (theta = 0) starts at steady state of its first relative speed;
-        // afterwards theta follows the evolution law exactly over this step at the slip speed w.
-        // w and theta(w) by fixed point from w = |vtr|: theta moves by ~ w dt/dc per step, so
-        // the second pass changes w by O(dt/dc) relative and a third is not needed (and the
-        // second is skipped when theta(w) = theta(|vtr|) to 1e-12).
-        const double theta_old = *theta_h;
-        const bool fresh = !(theta_old > 0.0);
-        double theta = fresh ? rs.theta_init(vrel) : rs.step(theta_old, vrel, dt);
-        double lnC = rs.ln_scale(theta);
-        Iceshear::RateStateLaw::Slip sl = rs.solve(Ftr, fn, kdt, lnC, rs.mu_of_lx(log(vrel) + lnC));
-        if (!fresh)
-        {
-            // the state at the solved slip speed; solved again (from the first root: 1-2 Newton
-            // steps) unless theta moved by less than 1e-12 relative (mu by < B 1e-12)
-            const double theta_w = rs.step(theta_old, sl.w, dt);
-            if (fabs(theta_w - theta) > 1e-12 * theta)
-            {
-                theta = theta_w;
-                lnC = rs.ln_scale(theta);
-                sl = rs.solve(Ftr, fn, kdt, lnC, sl.mu);
-            }
-        }
-        *theta_h = theta;
+        // slip speed w, mu and the state over this step (rate_state_law.h, contact_step()): a new
+        // contact (theta = 0) starts at steady state of its first relative speed; the solve starts
+        // from the last step's |F|/Fn (in steady sliding within the step's change of the root).
+        // Fn = 0 (evp's max(0, Fe + Fd) for a step, or a frictionless pair) is the model's own
+        // Fn -> 0+ limit: mu = 0, w = Ftr/kdt, so |Ft| = 0, the spring keeps gammat/(kt dt + gammat)
+        // of its length (backward Euler of spring + dashpot with the slider free) and theta steps
+        // at that w (an aged contact stays aged).
+        const Iceshear::RateStateLaw::Step st = rs.contact_step(*theta_h, vrel, Ftr, fn, kdt, dt,
+                                                                fn > 0.0 ? Fo_mag / fn : 0.0);
+        *theta_h = st.theta;
 
-        // the force: Ftr shortened by kdt w along itself; the slip w dt F^ comes off the spring
+        // the force: Ftr shortened by kdt w along itself, |F| = fn mu (= Ftr - kdt w to round-off,
+        // better conditioned when most of Ftr slips off); the slip w dt F^ comes off the spring
         Iceshear::CoulombStep cs;
-        const double Fmag = Ftr - kdt * sl.w > 0.0 ? Ftr - kdt * sl.w : 0.0;
+        const double Fmag = fn * st.mu;
         const double f_over = Ftr > 0.0 ? Fmag / Ftr : 0.0;
-        const double wdt_over = Ftr > 0.0 ? sl.w * dt / Ftr : 0.0;
+        const double wdt_over = Ftr > 0.0 ? st.w * dt / Ftr : 0.0;
         for (int k = 0; k < 3; k++)
         {
             cs.Ft[k] = Ftr_v[k] * f_over;
@@ -283,13 +259,12 @@ namespace ContactModels
         shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2];
         cs.Ft_spring = kt * sqrt(S[0]*S[0] + S[1]*S[1] + S[2]*S[2]);
         cs.Ft_friction = Fmag;
-        const double Fo_mag = sqrt(Fo[0]*Fo[0] + Fo[1]*Fo[1] + Fo[2]*Fo[2]);
         // mean force of the step along the slipped displacement w dt
-        cs.e_friction = 0.5 * (Fo_mag + Fmag) * sl.w * dt;
+        cs.e_friction = 0.5 * (Fo_mag + Fmag) * st.w * dt;
         // "at the limit" (the stick/slip split of the paper's measure): more of this step's
         // tangential motion is slip than elastic deformation
         const double ve2 = cs.vdamp[0]*cs.vdamp[0] + cs.vdamp[1]*cs.vdamp[1] + cs.vdamp[2]*cs.vdamp[2];
-        cs.sliding = sl.w * sl.w > ve2;
+        cs.sliding = st.w * st.w > ve2;
         cs.vrel = vrel;
 
         Iceshear::tally_and_apply_tangential(tally, sidata, i_forces, j_forces, cs, site, kt, atom->nlocal,

@@ -293,3 +293,73 @@ def test_ratestate_case_config_and_deck_variables():
     del bad["friction_cases"]["ratestate"]["Dc"]
     with pytest.raises(ConfigError, match="Dc"):
         check_config(bad)
+
+
+# ---------------------------------------------------------------------------------------
+# issue 27: Fn = 0 for one step (evp: Fn = max(0, Fe + Fd)) is the model's Fn -> 0+ limit
+# ---------------------------------------------------------------------------------------
+LIFT = DECKS / "rate_state_lift.in"
+
+
+@pytest.mark.engine
+def test_normal_force_zero_for_one_step_keeps_state_and_spring_fraction(liggghts, tmp_path):
+    """tests/decks/rate_state_lift.in: dragged at v1 = 1e-6 m/s with Dc = 1e-4 m (theta = Dc/v1 =
+    100 s, an aged contact), then one step of dt2 = 1e-8 s moving off the wall at 0.3 m/s (the normal
+    dashpot, -7.9 N, outweighs Fe = 4 N: Fn = 0 while the overlap shrinks by 3e-9 of 1e-6 m), then
+    dragged at v3 = 1e-5 m/s. The model's Fn -> 0+ limit (slider free, mu = 0): backward Euler of
+    spring + dashpot with zero force keeps gammat/(kt dt2 + gammat) of the spring and the force is 0;
+    theta steps at w = Ftr/kdt (by ~1e-16 s here), so after the step the contact is still aged:
+    mu(v3, theta(t)) from theta = 100 s. Until issue 27 the step zeroed the spring and theta (a new
+    contact: mu_ss(v3), B ln 10 = 0.88 lower).
+    Tolerances: the spring fraction 1e-9 (exact in the model; round-off of 1e5-fold force ratios);
+    mu 1e-4 relative: the loading steps of phase 1 age theta by < 1e-3 s of 100 s (B 1e-5 in mu),
+    and the stiff contact (kt = 1.5e13 N/m) slips at v3 within 3e-4 relative from the third step of
+    phase 3 on (A 3e-4 = 1e-4 in mu at worst, in the first steps, skipped)."""
+    rs = law(dc=1e-4)
+    v1, v3 = 1e-6, 1e-5
+    dt2 = 1e-8
+    log = run_deck(LIFT, tmp_path, {"v1": v1, "n1": 2000, "dt1": 1e-9 / v1, "vlift": 0.3, "dt2": dt2,
+                                    "v3": v3, "n3": 200, "dt3": 1e-9 / v3, "Dc": rs.dc, "mu_max": rs.mu_max,
+                                    "v_init": rs.v_init, "Et": ET})
+    b1, b2, b3 = thermo_blocks(log)
+    # the contact before: sliding at steady state of v1, theta = Dc/v1
+    assert abs(b1["hold[1]"][-1]) / b1["hold[2]"][-1] == pytest.approx(rs.mu_ss(v1), rel=1e-6)
+    e0 = b1["ce[8]"][-1]
+    assert e0 > 0
+    # the lifted step: Fn = 0 and |Ft| = 0 (the slider carries nothing), still overlapping
+    assert b2["hold[2]"][-1] == 0.0 and b2["hold[1]"][-1] == 0.0
+    assert b2["y1"][-1] < 0.005
+    m = 917 * 4.0 / 3.0 * math.pi * 0.005 ** 3
+    kt = KT
+    gt = 2 * 0.3 * math.sqrt(m * kt)   # evp: gammat = 2 zeta sqrt(meff kt)
+    frac = gt / (kt * dt2 + gt)
+    assert 0.2 < frac < 0.3
+    assert math.sqrt(b2["ce[8]"][-1] / e0) == pytest.approx(frac, rel=1e-9)
+    # afterwards: an aged contact at v3 (first line: the set-up force, zero)
+    t = b3["Time"] - b3["Time"][0]
+    mu = np.abs(b3["hold[1]"]) / b3["hold[2]"]
+    want = rs.mu(v3, rs.theta_at(t, v3, rs.theta_ss(v1)))
+    assert mu[3:] == pytest.approx(want[3:], rel=1e-4)
+    assert mu[3] - rs.mu_ss(v3) > 0.8
+
+
+# ---------------------------------------------------------------------------------------
+# issue 27: k_t = 0
+# ---------------------------------------------------------------------------------------
+@pytest.mark.engine
+def test_evp_refuses_zero_tangential_stiffness(liggghts, tmp_path):
+    v = deck_vars(law(), [(1e-3, 10, 1e-6)] * 3)
+    v["Et"] = 0.0
+    with pytest.raises(RuntimeError) as err:
+        run_deck(DECK, tmp_path, v)
+    assert "model evp: tangentialStiffness must be > 0 Pa (got 0 for types 1 1)" in str(err.value)
+
+
+@pytest.mark.engine
+def test_zero_kt_of_a_stock_normal_model_books_no_spring_energy(liggghts, tmp_path):
+    """hooke/stiffness accepts kt = 0 (and gammat = 0 in the deck): no tangential force, and the
+    stored tangential energy is 0, not 0/0."""
+    b = drag(tmp_path, law(), [(1e-3, 50, 1e-6)] * 3, nthermo=10, normal="hooke/stiffness", Et=0.0)
+    for blk in b:
+        assert np.all(blk["ce[8]"] == 0.0), blk["ce[8]"]
+        assert np.all(blk["hold[1]"] == 0.0)

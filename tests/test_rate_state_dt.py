@@ -18,6 +18,7 @@ between 8e-6 and 2e-7 s (slow tier below); the explicit one missed by 40-97 %.
 
 from __future__ import annotations
 
+import math
 import re
 
 import pytest
@@ -109,3 +110,41 @@ def test_rate_state_slider_dt_to_zero(liggghts, tmp_path, law_):
     z = slider(tmp_path, "rate_state", 1e-5, 5e-7, law_)
     assert close(a["slip"], z["slip"]), f"mean slip {a['slip']:.6g} vs {z['slip']:.6g} at dt 5e-7"
     assert close(a["mu"], z["mu"]), f"Ft/Fn {a['mu']:.6g} vs {z['mu']:.6g} at dt 5e-7"
+
+
+# ---------------------------------------------------------------------------------------
+# issue 27: a small direct effect, free slider at V0
+# ---------------------------------------------------------------------------------------
+SLIDER_LAW = DECKS / "spring_slider_law.in"
+
+
+def slider_law(tmp_path, V, dt, **law_vars):
+    log = run_deck(SLIDER_LAW, tmp_path / f"law_{V}_{dt}", {"V": V, "DT": dt, "T1": 0.1, "T2": 0.3, **law_vars})
+    m = re.search(r"^SLIDER slip (\S+) slip_sd (\S+) mu (\S+) mu_sd (\S+)", log, re.M)
+    neg = float(re.search(r"^NEG (\S+)", log, re.M).group(1))
+    return dict(slip=float(m.group(1)), slip_sd=float(m.group(2)), mu=float(m.group(3)),
+                mu_sd=float(m.group(4)), neg=neg)
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("a", [0.002, 1e-4])
+def test_small_direct_effect_slider_slides_at_mu0(liggghts, tmp_path, a):
+    """A = B (velocity-neutral: mu_ss = mu0 at every speed), driven at V0 = 1e-3 m/s, at the
+    campaign's dt and dt/2. mu/A = 436 (A = 0.002) and 8720 (A = 1e-4): until issue 27 the solve's
+    direct path overflowed above mu/A ~ 355 and the contact never slipped (Ft/Fn grew with the
+    pulling spring, 218 at the end of the run, past the cap mu_max = 5). Tolerances: the law's steady
+    state is mu0 to A exp(-2 mu0/A) (0 in double here), and the slider starts in steady sliding (the
+    pulling spring pre-stretched to the phase-1 force); the window's means were measured within 4e-12
+    of V0 and mu0 at both dt (the deck prints 12 digits), with a per-step spread of Ft/Fn of 7e-7:
+    1e-6 for the means and for dt against dt/2 is above both and far below any lost slip."""
+    # the regularisation's distance from the log form's mu0 at V0 (the Python mirror's exp(psi/a)
+    # overflows here, so the bound is checked instead)
+    assert a * math.exp(-2 * 0.872 / a) < 1e-12
+    r = {}
+    for dt in (DT, DT / 2):
+        r[dt] = slider_law(tmp_path, 1e-3, dt, A=a, B=a)
+        assert r[dt]["neg"] == 0.0
+        assert r[dt]["slip"] == pytest.approx(1e-3, rel=1e-6), r[dt]
+        assert r[dt]["mu"] == pytest.approx(0.872, rel=1e-6), r[dt]
+    assert r[DT]["mu"] == pytest.approx(r[DT / 2]["mu"], rel=1e-6)
+    assert r[DT]["slip"] == pytest.approx(r[DT / 2]["slip"], rel=1e-6)

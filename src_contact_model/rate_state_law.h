@@ -80,10 +80,9 @@ struct RateStateLaw
     double b_over_a;
     double v0_over_dc;
     double inv_a;
-    double a_stop;       // 5e-17 a: Newton stops when step^2 <= a_stop mu (solve())
 
     RateStateLaw() : mu0(0), a(0), b(0), v0(1), dc(1), tc(0), mu_max(0), v_init(1),
-                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0), a_stop(0) {}
+                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0) {}
 
     // law: 0 = aging (tc ignored, taken as 0), 1 = critical slip time tc
     RateStateLaw(double mu0_, double a_, double b_, double v0_, double dc_, double tc_,
@@ -94,8 +93,7 @@ struct RateStateLaw
         ln_c0(a_ > 0.0 ? mu0_ / a_ - std::log(2.0 * v0_) : 0.0),
         b_over_a(a_ > 0.0 ? b_ / a_ : 0.0),
         v0_over_dc(v0_ / dc_),
-        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0),
-        a_stop(5e-17 * a_)
+        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0)
     {}
 
     // ln of the scale e^lnC = exp(psi/a)/(2 v0) at state theta
@@ -118,52 +116,54 @@ struct RateStateLaw
         return mu_of_lx(std::log(v) + ln_scale(theta));
     }
 
-    // ln of the scale and the scale's inverse e^-lnC, the two numbers the solve needs of a state
-    struct Scale { double lnC, eL; };
+    // ln of the scale and the scale's inverse e^-lnC, the two numbers the solve needs of a state;
+    // direct: e^-lnC in a range where sinh(mu/a) e^-lnC can be formed as a product
+    struct Scale { double lnC, eL; bool direct; };
     inline Scale scale(const double theta) const
     {
         Scale s;
         s.lnC = ln_scale(theta);
         s.eL = std::exp(-s.lnC);
+        s.direct = s.eL > 1e-300 && s.eL < 1e300;
         return s;
     }
     // the scale at theta1 = theta0 (1 + r) from the scale at theta0: lnC moves by (b/a) ln(1 + r);
-    // for |r| < 1e-4 (every step of a sliding contact moves theta by ~w dt/(dc + w tc)) by series,
+    // for |r| < 1e-4 (a sliding contact's theta moves by ~w dt/(dc + w tc) per step) by series,
     // ln(1 + r) to r^5/5 < 2e-21 and e^-d to d^6/720, without a log or an exp
     inline Scale rescale(const Scale & s0, const double theta0, const double theta1, int & calls) const
     {
         const double r = (theta1 - theta0) / theta0;
         const double d = b_over_a * r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 - 0.25 * r)));
-        if (!(std::fabs(r) < 1e-4) || !(std::fabs(d) < 1e-3)) { calls += 2; return scale(theta1); }
+        if (!(std::fabs(r) < 1e-4) || !(std::fabs(d) < 1e-3) || !s0.direct) { calls += 2; return scale(theta1); }
         Scale s;
         s.lnC = s0.lnC + d;
         s.eL = s0.eL * (1.0 + d * (-1.0 + d * (0.5 + d * (-1.0 / 6.0 + d * (1.0 / 24.0 - d / 120.0)))));
+        s.direct = s.eL > 1e-300 && s.eL < 1e300;
         return s;
     }
 
     // sinh and cosh of mu/a at the last point where they were formed from an exponential: near it
-    // (|dz| <= 0.05 and <= z/4: no cancellation) sinh and cosh of z + dz follow by the addition
+    // (|dz| <= lim = min(0.05, z/4): no cancellation) sinh and cosh of z + dz follow by the addition
     // theorem with series of sinh dz, cosh dz to dz^9 / 9! (relative 3e-20), so the Newton steps
     // after the first and the state's second solve cost no transcendental call
     struct Anchor
     {
-        double z, S, C;
-        bool valid;
-        Anchor() : z(0), S(0), C(1), valid(false) {}
+        double z, S, C, lim;
+        Anchor() : z(0), S(0), C(1), lim(-1) {}
     };
 
-    // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and dw/dmu; returns the number
-    // of transcendental calls (0 or 1). Direct while e^-lnC and e^(m/a) are in double range, else in
-    // log space (a < ~mu/700 or lnC beyond +-700: rare states)
-    inline int speed(const double m, const Scale & sc, Anchor & an, double & w, double & dw) const
+    // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and w' = dw/dmu (w'' is
+    // w/a^2); returns the number of transcendental calls. Direct while e^-lnC and e^(m/a) are in
+    // double range, else in log space (a < ~mu/700 or lnC beyond +-690: rare states)
+    inline int speed(const double m, const Scale & sc, Anchor & an, double & w, double & dw,
+                     double & S, double & C) const
     {
         const double z = m * inv_a;
-        if (sc.eL > 1e-300 && sc.eL < 1e300 && z < 700.0)
+        if (sc.direct && z < 700.0)
         {
             const double dz = z - an.z;
-            double S, C;
             int calls = 0;
-            if (an.valid && std::fabs(dz) <= 0.05 && std::fabs(dz) <= 0.25 * an.z)
+            if (std::fabs(dz) <= an.lim)
             {
                 const double t = dz * dz;
                 const double ch = 1.0 + t * (0.5 + t * (1.0 / 24.0 + t * (1.0 / 720.0 + t * (1.0 / 40320.0))));
@@ -178,13 +178,14 @@ struct RateStateLaw
                 const double em = std::expm1(z), inv2E = 0.5 / (em + 1.0);
                 S = (em * inv2E) * (em + 2.0);
                 C = S + 2.0 * inv2E;
-                an.z = z; an.S = S; an.C = C; an.valid = true;
+                an.z = z; an.S = S; an.C = C; an.lim = 0.25 * z < 0.05 ? 0.25 * z : 0.05;
                 calls = 1;
             }
             w = S * sc.eL;
             dw = C * sc.eL * inv_a;
             return calls;
         }
+        S = C = -1.0;   // not formed (log space)
         const double ls = z > 20.0 ? z - 0.69314718055994531 : std::log(std::sinh(z));
         w = std::exp(ls - sc.lnC);
         if (z > 20.0) { dw = w * inv_a; return 1; }
@@ -195,7 +196,7 @@ struct RateStateLaw
     // the (uncapped) mu at which the law slips at speed v > 0: a asinh(v e^lnC)
     inline double mu_at_speed(const double v, const Scale & sc) const
     {
-        if (sc.eL > 1e-300 && sc.eL < 1e300)
+        if (sc.direct)
         {
             const double x = v / sc.eL;
             if (x < 1e300) return a * std::asinh(x);
@@ -204,12 +205,22 @@ struct RateStateLaw
         return lx > 18.5 ? a * (0.69314718055994531 + lx) : a * std::asinh(std::exp(lx));
     }
 
-    struct Slip { double mu, w; int iterations, calls; };
+    // mu, w; S, C = sinh, cosh of mu/a where formed directly (else -1: log space, or no solve)
+    struct Slip { double mu, w, S, C; int iterations, calls; };
 
-    // implicit friction of one contact (see the header): Ftr >= 0 [N], fn = |Fn| [N], kdt > 0
-    // [N s/m], the scale of the state the step ends in, mu_guess a start (e.g. |F| of the last step
-    // over fn; any value: one left of the root is safe, below), an anchor (kept across calls of
-    // the same contact-step).
+    // what the solve needs of a contact's step, formed once for both solves (two divisions)
+    struct Load
+    {
+        double Ftr, fn, kdt, inv_kdt, inv_fn, w_all, mu_all;
+        Load(const double Ftr_, const double fn_, const double kdt_) :
+            Ftr(Ftr_), fn(fn_), kdt(kdt_), inv_kdt(1.0 / kdt_), inv_fn(fn_ > 0.0 ? 1.0 / fn_ : 0.0),
+            w_all(Ftr_ * inv_kdt), mu_all(Ftr_ * inv_fn) {}
+    };
+
+    // implicit friction of one contact (see the header): the load (Ftr >= 0 [N], fn = |Fn| [N],
+    // kdt > 0 [N s/m]), the scale of the state the step ends in, mu_guess a start (e.g. |F| of the
+    // last step over fn; any value: one left of the root is safe, below), an anchor (kept across
+    // the solves of one contact-step).
     //  - fn = 0 (or a frictionless pair): the model's own fn -> 0+ limit, mu = 0 and w = Ftr/kdt
     //    (the slider carries nothing: spring and dashpot let go together).
     //  - Starts: h is concave and decreasing, so Newton from a point right of the root (h <= 0)
@@ -219,64 +230,63 @@ struct RateStateLaw
     //    (an asinh) is formed only when an iterate lies right of it (w > w_all), which also keeps
     //    every evaluated w finite. mu_max is the cap: where an iterate at mu_max has h >= 0, the
     //    root of the capped law is mu_max.
-    //  - Stop: from right starts the error after a step is <= step^2 / (2a) (h''/h' <= 1/a), so a
-    //    step with step^2 <= 5e-17 a mu leaves mu within 1e-16 relative of the root. The contact's
-    //    force is |F| = fn mu (to round-off of mu in every regime; Ftr - kdt w would carry the
-    //    round-off of Ftr when nearly all of it slips off), and Ftr - kdt w = fn mu to round-off.
+    //  - Stop: from a right start the error after a Newton step is <= step^2 / (2a) (h''/h' <= 1/a);
+    //    a step with step^2 <= 2e-16 a mu leaves mu within 1e-16 relative of the root, and w is
+    //    taken to second order at the new mu (w'' = w/a^2).
+    //  - The contact's force is |F| = fn mu (to round-off of mu in every regime; Ftr - kdt w would
+    //    carry the round-off of Ftr when nearly all of it slips off). w is the law's at mu (relative
+    //    round-off ~eps (1 + mu/a)) or from the balance (eps Ftr/(kdt w)), whichever is the more
+    //    accurate; either way Ftr - kdt w = fn mu to ~eps Ftr.
     //  - mu_w = 0 (e^lnC below the double range: B/A >> 1 and a young state): mu is 0 to double
     //    precision and w = w_all.
-    inline Slip solve(const double Ftr, const double fn, const double kdt, const Scale & sc,
-                      const double mu_guess, Anchor & an) const
+    inline Slip solve(const Load & ld, const Scale & sc, const double mu_guess, Anchor & an) const
     {
-        Slip s = { 0.0, 0.0, 0, 0 };
-        if (!(Ftr > 0.0)) return s;
-        const double w_all = Ftr / kdt;
-        if (frictionless || !(fn > 0.0)) { s.w = w_all; return s; }
-        const double mu_all = Ftr / fn;
-        double hi = mu_all < mu_max ? mu_all : mu_max;
+        Slip s = { 0.0, 0.0, -1.0, -1.0, 0, 0 };
+        if (!(ld.Ftr > 0.0)) return s;
+        if (frictionless || !(ld.fn > 0.0)) { s.w = ld.w_all; return s; }
+        const double Ftr = ld.Ftr, fn = ld.fn, kdt = ld.kdt;
+        double hi = ld.mu_all < mu_max ? ld.mu_all : mu_max;
         bool bounded = false;   // hi <= mu_w
         double m = mu_guess > 0.0 && mu_guess < hi ? mu_guess : hi;
         for (int it = 1; it <= 100; it++)
         {
-            double w, dw;
-            s.calls += speed(m, sc, an, w, dw);
+            double w, dw, S, C;
+            s.calls += speed(m, sc, an, w, dw, S, C);
             s.iterations = it;
-            if (!(w <= w_all) && !bounded)
+            if (!(w <= ld.w_all) && !bounded)
             {
                 // right of mu_w (or w out of range): restart from the all-slip bound
                 bounded = true;
-                const double mu_w = mu_at_speed(w_all, sc);
+                const double mu_w = mu_at_speed(ld.w_all, sc);
                 s.calls += 1;
                 if (mu_w < hi) hi = mu_w;
-                if (!(hi > 0.0)) { s.w = w_all; return s; }
+                if (!(hi > 0.0)) { s.w = ld.w_all; return s; }
                 if (m > hi) { m = hi; continue; }
             }
             const double h = Ftr - fn * m - kdt * w;
             if (h >= 0.0 && m >= mu_max)
             {
                 s.mu = mu_max;
-                s.w = (Ftr - fn * mu_max) / kdt;
+                s.w = (Ftr - fn * mu_max) * ld.inv_kdt;
                 return s;
             }
-            const double hp = -fn - kdt * dw;
-            double mn = m - h / hp;
+            double mn = m + h / (fn + kdt * dw);
             if (mn > hi) mn = hi;
             if (!(mn > 0.0)) mn = 0.0;
             const double step = mn - m;
-            if (step * step <= a_stop * m || it == 100)
+            if (step * step <= 2e-16 * a * m || it == 100)
             {
                 s.mu = mn;
-                // w to first order at mn (the law: relative round-off ~eps (1 + mu/a), from mu's),
-                // or from the balance (eps Ftr/(kdt w)), whichever is the more accurate; the
-                // caller's |F| = fn mu. Either way Ftr - kdt w = fn mu to eps Ftr
-                const double wl = w + dw * step;
-                s.w = kdt * wl * (mn + a) < a * Ftr ? wl : (Ftr - fn * mn) / kdt;
+                const double t = step * inv_a;
+                if (S >= 0.0) { s.S = S + t * (C + 0.5 * t * S); s.C = C + t * (S + 0.5 * t * C); }
+                const double wl = w + step * (dw + 0.5 * step * w * inv_a * inv_a);
+                s.w = kdt * wl * (mn + a) < a * Ftr ? wl : (Ftr - fn * mn) * ld.inv_kdt;
                 break;
             }
             m = mn;
         }
         if (!(s.w > 0.0)) s.w = 0.0;
-        if (s.w > w_all) s.w = w_all;
+        if (s.w > ld.w_all) s.w = ld.w_all;
         return s;
     }
 
@@ -284,22 +294,23 @@ struct RateStateLaw
     inline Slip solve(const double Ftr, const double fn, const double kdt, const double lnC,
                       const double mu_guess) const
     {
-        Scale sc; sc.lnC = lnC; sc.eL = std::exp(-lnC);
+        Scale sc; sc.lnC = lnC; sc.eL = std::exp(-lnC); sc.direct = sc.eL > 1e-300 && sc.eL < 1e300;
         Anchor an;
-        return solve(Ftr, fn, kdt, sc, mu_guess, an);
+        return solve(Load(Ftr, fn, kdt), sc, mu_guess, an);
     }
 
     // One contact-step: the slip speed w, mu and the state the step ends in. theta_old = 0: a new
-    // contact (state at steady state of max(vrel, v_init)); vrel = |relative tangential velocity|.
+    // contact (state at steady state of max(vrel, v_init)); vrel = |relative tangential velocity|;
+    // F_last = the contact's |F| at the end of its last step (the solve starts from F_last/fn).
     // w and theta(w) by fixed point from w = vrel: theta moves by ~ w dt/(dc + w tc) per step, so
     // the second solve (at theta(w1)) changes w by O(dt/dc) relative and a third is not needed; it
     // is skipped when theta(w1) = theta(vrel) to 1e-12 relative (mu by < b 1e-12). The stored state
-    // is theta stepped at the final w (mu used theta(w1); they differ by O(dt/dc) of the step's
-    // change). Fn = 0 (fn -> 0+): mu = 0, w = Ftr/kdt, and the state steps at that w (a new contact
-    // stays new until it carries a normal force).
+    // is theta stepped at the final w (mu used theta(w1)). Fn = 0 (fn -> 0+): mu = 0, w = Ftr/kdt, and the state steps at that w (a new
+    // contact stays new until it carries a normal force). calls: transcendental calls of the
+    // solves and the scales (step() makes none below x = 1e-3, where the campaign's steps are)
     struct Step { double mu, w, theta; int iterations, calls; };
     inline Step contact_step(const double theta_old, const double vrel, const double Ftr, const double fn,
-                             const double kdt, const double dt, const double mu_guess) const
+                             const double kdt, const double dt, const double F_last) const
     {
         Step r = { 0.0, 0.0, theta_old, 0, 0 };
         const bool fresh = !(theta_old > 0.0);
@@ -309,26 +320,51 @@ struct RateStateLaw
             if (!frictionless && !fresh) r.theta = step(theta_old, r.w, dt);
             return r;
         }
+        const Load ld(Ftr, fn, kdt);
         const double theta1 = fresh ? theta_init(vrel) : step(theta_old, vrel, dt);
         const Scale sc1 = scale(theta1);
         Anchor an;
-        Slip sl = solve(Ftr, fn, kdt, sc1, mu_guess, an);
+        Slip sl = solve(ld, sc1, F_last * ld.inv_fn, an);
         r.iterations = sl.iterations;
-        r.calls = sl.calls + 2 + (fresh ? 0 : step_calls(vrel, dt));
+        r.calls = sl.calls + 2;
         double theta = theta1;
         if (!fresh)
         {
-            const double theta_w = step(theta_old, sl.w, dt);
-            r.calls += step_calls(sl.w, dt);
-            if (std::fabs(theta_w - theta1) > 1e-12 * theta1)
+            theta = step(theta_old, sl.w, dt);
+            if (std::fabs(theta - theta1) > 1e-12 * theta1)
             {
-                const Scale sc2 = rescale(sc1, theta1, theta_w, r.calls);
-                sl = solve(Ftr, fn, kdt, sc2, sl.mu, an);
-                r.iterations += sl.iterations;
-                r.calls += sl.calls + step_calls(sl.w, dt);
-                theta = step(theta_old, sl.w, dt);
+                const double w1 = sl.w;
+                const Scale sc2 = rescale(sc1, theta1, theta, r.calls);
+                // the second solve starts at the first root mu1, whose sinh and cosh the first
+                // solve left: h2(mu1) = -kdt w1 (e^-lnC2/e^-lnC1 - 1) is small (|mu2 - mu1| <=
+                // a |lnC2 - lnC1|), so one Newton step, with error <= step^2/(2a), is the root to
+                // 1e-14 mu when step^2 <= 2e-14 a mu1; else the full solve from there
+                bool done = false;
+                if (sl.S >= 0.0 && sc2.direct && sl.mu < mu_max)
+                {
+                    const double kS = ld.kdt * sc2.eL;
+                    const double d = (Ftr - fn * sl.mu - kS * sl.S) / (fn + kS * sl.C * inv_a);
+                    const double mu2 = sl.mu + d;
+                    if (d * d <= 2e-14 * a * sl.mu && mu2 > 0.0 && mu2 <= ld.mu_all && mu2 <= mu_max)
+                    {
+                        const double t = d * inv_a;
+                        const double w2 = (sl.S + t * (sl.C + 0.5 * t * sl.S)) * sc2.eL;
+                        sl.w = kdt * w2 * (mu2 + a) < a * Ftr ? w2 : (Ftr - fn * mu2) * ld.inv_kdt;
+                        if (!(sl.w > 0.0)) sl.w = 0.0;
+                        if (sl.w > ld.w_all) sl.w = ld.w_all;
+                        sl.mu = mu2;
+                        r.iterations += 1;
+                        done = true;
+                    }
+                }
+                if (!done)
+                {
+                    sl = solve(ld, sc2, sl.mu, an);
+                    r.iterations += sl.iterations;
+                    r.calls += sl.calls;
+                }
+                if (sl.w != w1) theta = step(theta_old, sl.w, dt);
             }
-            else theta = theta_w;
         }
         r.mu = sl.mu; r.w = sl.w; r.theta = theta;
         return r;
@@ -347,25 +383,25 @@ struct RateStateLaw
 
     // exact update of theta over dt at constant slip speed v:
     //   theta + x P(x) (dc/v - theta),  x = v dt/(dc + v tc),  x P(x) = 1 - e^-x;
-    // for x < 1e-3 (every step of the campaign's slip-time law: x <= dt/tc) P by its series to x^5
-    // (relative x^6/5040 < 2e-22), written with x (dc/v - theta) = dt (dc - v theta)/(dc + v tc),
+    // for x < 1e-3 (every step of the campaign's slip-time law: x <= dt/tc) P by its series
+    // (relative error < 5e-17), written with x (dc/v - theta) = dt (dc - v theta)/(dc + v tc),
     // finite at v -> 0
     inline double step(const double theta, const double v, const double dt) const
     {
-        const double denom = dc + v * tc;
-        const double x = v * dt / denom;
+        const double inv_denom = 1.0 / (dc + v * tc);
+        const double x = v * dt * inv_denom;
         if (x < 1e-3)
         {
-            const double P = 1.0 + x * (-0.5 + x * (1.0 / 6.0 + x * (-1.0 / 24.0 + x * (1.0 / 120.0 - x / 720.0))));
-            return theta + dt * (dc - v * theta) / denom * P;
+            // to x^2 below x = 1e-5 (relative x^3/24 < 5e-17), to x^5 above
+            const double P = x < 1e-5 ? 1.0 + x * (-0.5 + x * (1.0 / 6.0))
+                                      : 1.0 + x * (-0.5 + x * (1.0 / 6.0 + x * (-1.0 / 24.0 + x * (1.0 / 120.0 - x / 720.0))));
+            return theta + (dc - v * theta) * dt * inv_denom * P;
         }
         if (x < 1.0) return theta - std::expm1(-x) * (dc / v - theta);
         // the state forgets theta: the sum of two positive parts (theta - (theta - dc/v) cancels)
         const double e = std::exp(-x);
         return theta * e + dc / v * (1.0 - e);
     }
-    // transcendental calls of step() (for the cost count of contact_step)
-    inline int step_calls(const double v, const double dt) const { return v * dt < 1e-3 * (dc + v * tc) ? 0 : 1; }
 };
 
 // parameter check shared by the engine and the unit test; returns NULL when fine

@@ -238,22 +238,22 @@ namespace ContactModels
         // Fn -> 0+ limit: mu = 0, w = Ftr/kdt, so |Ft| = 0, the spring keeps gammat/(kt dt + gammat)
         // of its length (backward Euler of spring + dashpot with the slider free) and theta steps
         // at that w (an aged contact stays aged).
-        const Iceshear::RateStateLaw::Step st = rs.contact_step(*theta_h, vrel, Ftr, fn, kdt, dt,
-                                                                fn > 0.0 ? Fo_mag / fn : 0.0);
+        const Iceshear::RateStateLaw::Step st = rs.contact_step(*theta_h, vrel, Ftr, fn, kdt, dt, Fo_mag);
         *theta_h = st.theta;
 
         // the force: Ftr shortened by kdt w along itself, |F| = fn mu (= Ftr - kdt w to round-off,
         // better conditioned when most of Ftr slips off); the slip w dt F^ comes off the spring
         Iceshear::CoulombStep cs;
         const double Fmag = fn * st.mu;
-        const double f_over = Ftr > 0.0 ? Fmag / Ftr : 0.0;
-        const double wdt_over = Ftr > 0.0 ? st.w * dt / Ftr : 0.0;
+        const double inv_Ftr = Ftr > 0.0 ? 1.0 / Ftr : 0.0;
+        const double f_over = Fmag * inv_Ftr;
+        const double w_over = st.w * inv_Ftr;
         for (int k = 0; k < 3; k++)
         {
             cs.Ft[k] = Ftr_v[k] * f_over;
-            S[k] += wdt_over * Ftr_v[k];
+            S[k] += w_over * dt * Ftr_v[k];
             // the dashpot moves at the elastic rate vtr - slip velocity (slip along -F^)
-            cs.vdamp[k] = vtr[k] + (wdt_over / dt) * Ftr_v[k];
+            cs.vdamp[k] = vtr[k] + w_over * Ftr_v[k];
             cs.Fdamp[k] = -gt * cs.vdamp[k];
         }
         shear[0] = S[0]; shear[1] = S[1]; shear[2] = S[2];

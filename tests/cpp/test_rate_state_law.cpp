@@ -464,7 +464,7 @@ int main()
             const Old::Slip os = Old::contact_step(L, th_old, vrel, F, fn, kdt, dt, th_ref);
             const double Fos = F - kdt * os.w;
             if (std::fabs(Fos - fn * os.mu) > 1e-12 * F) { skipped++; continue; }
-            const Iceshear::RateStateLaw::Step ns = L.contact_step(th_old, vrel, F, fn, kdt, dt, root_guess);
+            const Iceshear::RateStateLaw::Step ns = L.contact_step(th_old, vrel, F, fn, kdt, dt, root_guess * fn);
             worst_step = std::max(worst_step, std::fabs(fn * ns.mu - Fos) / (1e-12 * std::fabs(Fos) + 1e-14 * F * (1.0 + ns.mu / a_)));
             worst_step_it = std::max(worst_step_it, ns.iterations); worst_step_calls = std::max(worst_step_calls, ns.calls);
             // the stored state is theta stepped at the final w (exact update, in long double)
@@ -507,7 +507,7 @@ int main()
     {
         const Iceshear::RateStateLaw L(mu0, A, B, V0, 1e-5, 10.0, 1, 5.0, 1e-6);
         const double kt = 2e6, gt = 30.0, dt = 5e-6, fn = 10.0, kdt = kt * dt + gt;
-        double S = 0.0, F = 0.0, th = 0.0, calls = 0.0, worst_dF = 0.0;
+        double S = 0.0, F = 0.0, th = 0.0, calls = 0.0, worst_dF = 0.0, iters = 0.0;
         int steps = 0, max_calls = 0;
         double S_ref = 0.0, th_ref = 0.0;
         const double speeds[] = {1e-4, 1e-3, 1e-2, 1e-5, 1e-3, 1e-6, 1e-4};
@@ -515,9 +515,9 @@ int main()
             for (int k = 0; k < 2000; k++) {
                 // the new solve
                 const double Str = S + v * dt, Ftr = kt * Str + gt * v;
-                const Iceshear::RateStateLaw::Step ns = L.contact_step(th, v, Ftr, fn, kdt, dt, F / fn);
+                const Iceshear::RateStateLaw::Step ns = L.contact_step(th, v, Ftr, fn, kdt, dt, F);
                 F = fn * ns.mu; S = Str - ns.w * dt; th = ns.theta;
-                calls += ns.calls; steps++; max_calls = std::max(max_calls, ns.calls);
+                calls += ns.calls; steps++; max_calls = std::max(max_calls, ns.calls); iters += ns.iterations;
                 // the reference on its own trajectory (theta stored at w1): forces within 1e-6
                 const double Str_r = S_ref + v * dt, Ftr_r = kt * Str_r + gt * v;
                 double th_next;
@@ -525,8 +525,8 @@ int main()
                 S_ref = Str_r - os.w * dt; th_ref = th_next;
                 worst_dF = std::max(worst_dF, std::fabs(F - (Ftr_r - kdt * os.w)) / (Ftr_r - kdt * os.w));
             }
-        std::printf("  trajectory (%d contact-steps): %.2f transcendental calls per contact-step (max %d); |F| vs the reference's own trajectory %.2g relative\n",
-                    steps, calls / steps, max_calls, worst_dF);
+        std::printf("  trajectory (%d contact-steps): %.2f transcendental calls per contact-step (max %d), %.2f Newton iterations;"
+                    " |F| vs the reference's own trajectory %.2g relative\n", steps, calls / steps, max_calls, iters / steps, worst_dF);
         check(calls / steps <= 4.0, "trajectory: <= 4 transcendental calls per contact-step on average", calls / steps, 4.0);
         // the stored theta differs from the reference's theta(w1) at O(dt/dc) of the step's change
         check(worst_dF <= 1e-6, "trajectory: |F| within 1e-6 of the reference trajectory", worst_dF, 1e-6);

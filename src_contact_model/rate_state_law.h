@@ -173,9 +173,10 @@ struct RateStateLaw
             }
             else
             {
-                // sinh and cosh from one expm1, without sinh's cancellation at small z; em/(2E) <= 1/2
-                // first, so no product overflows for z < 700
-                const double em = std::expm1(z), inv2E = 0.5 / (em + 1.0);
+                // sinh and cosh from one exponential: expm1 below z = 0.5 (sinh's cancellation),
+                // exp above (em = E - 1 then loses at most coth(0.5) ~ 2 ulp, and exp is the cheaper
+                // call); em/(2E) <= 1/2 first, so no product overflows for z < 700
+                const double em = z < 0.5 ? std::expm1(z) : std::exp(z) - 1.0, inv2E = 0.5 / (em + 1.0);
                 S = (em * inv2E) * (em + 2.0);
                 C = S + 2.0 * inv2E;
                 an.z = z; an.S = S; an.C = C; an.lim = 0.25 * z < 0.05 ? 0.25 * z : 0.05;

@@ -88,7 +88,7 @@ def test_pipeline_md_rule_table_is_the_rule_files():
         assert sorted(doc) == sorted(have), f"docs/pipeline.md's row of {f} names the rules {doc}; the file has {have}"
 
 
-OWNED_ELSEWHERE = ("tests/test_rate_state_dt.py", "tests/decks/spring_slider.in")
+OWNED_ELSEWHERE: tuple[str, ...] = ()
 
 
 def test_no_doc_or_config_cites_a_file_outside_the_repository():

@@ -4,7 +4,7 @@ campaign's time steps (5e-6 s small blocks, 8e-6 s large blocks).
 A law that feeds back on the slip speed can be unstable in it; a test that prescribes the slip
 speed (tests/test_rate_state.py drags a held sphere) cannot see that. Here the slip speed is free:
   * tests/decks/spring_slider.in: one sphere pulled along a wall by a spring whose anchor moves at V
-    (Fn = 1 N, m = 7.3 g, as ../shared/notes/rate-state-dt): an explicit mu(v) is unstable below
+    (Fn = 1 N, m = 7.3 g, as docs/measured/rate-state-dt/): an explicit mu(v) is unstable below
     dt ~ 2 m V/(Fn A), 4.7e-6 s at 1e-4 and 4.7e-7 s at 1e-5 m/s (measured there: Ft/Fn 0.03
     instead of 1.20 at 1e-5 m/s, dt 5e-6 s);
   * tests/decks/rate_state_belt.in: a 6-sphere rigid clump on a belt at V, held by a stiff tether,

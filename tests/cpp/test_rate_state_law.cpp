@@ -420,7 +420,7 @@ int main()
         check(n == 384 && worst <= 1.0, "384 unit cases: force equal to af7c740's", worst, 1.0);
         check(worst_it <= 12, "384 unit cases: <= 12 iterations", worst_it, 12);
     }
-    // random cases over the ranges of ../shared/notes/code-review-2.md and beyond (A 0.003..0.5,
+    // random cases over the ranges of docs/measured/code-review-2.md and beyond (A 0.003..0.5,
     // B/A 0..3, both laws, any start), single solves and whole contact-steps (two passes)
     {
         double worst = 0.0, worst_step = 0.0, worst_theta = 0.0, worst_bal = 0.0, worst_law = 0.0;
@@ -503,7 +503,7 @@ int main()
     // the cost along a trajectory: a 1-D contact (spring kt, dashpot gt, slider) driven at a speed
     // that steps by decades every 2000 steps, dt = 5e-6 s (the campaign's small-block step), the
     // campaign's law; warm start |F_o|/Fn as the engine. Calls = log, exp, expm1, asinh (the
-    // reference made 26-29 per contact-step, ../shared/notes/code-review-2.md)
+    // reference made 26-29 per contact-step, docs/measured/code-review-2.md)
     {
         const Iceshear::RateStateLaw L(mu0, A, B, V0, 1e-5, 10.0, 1, 5.0, 1e-6);
         const double kt = 2e6, gt = 30.0, dt = 5e-6, fn = 10.0, kdt = kt * dt + gt;

@@ -442,9 +442,6 @@ struct TangentialSite
     const void *self;
 };
 
-// mu(v) of a pair without friction (coulomb_step's mu_of_v with mu_floor 0)
-struct ZeroFriction { double operator()(double) const { return 0.0; } };
-
 // The shear-history increment of tangential history (identical arithmetic): add vtr dt and
 // rotate the spring into the contact's tangent plane.
 template <class SurfacesIntersectData>

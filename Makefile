@@ -11,7 +11,7 @@ engine:            ## build (or re-link the cached) engine: bin/liggghts, lib/li
 engine-superquadric: ## the second build for flat-faced superquadric blocks: bin/liggghts-superquadric (docs/superquadric.md)
 	bash engine/build.sh superquadric
 
-deck-interface:    ## write the generated blocks of inputs/lib/vars.in, checks.in, checks.sh, docs/decks.md from analysis/params.py
+deck-interface:    ## write the generated blocks of inputs/lib/vars.in, checks.in, checks.sh, docs/decks.md from analysis/setup/deck_registry.py
 	$(PY) tools/make_deck_interface.py
 
 test: engine engine-superquadric  ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py)

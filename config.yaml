@@ -1,5 +1,5 @@
 # iceshear campaign configuration (validated against workflow/schemas/config.schema.yaml
-# and analysis/config.py before any job starts). Units are SI unless stated.
+# and analysis/setup/checks.py before any job starts). Units are SI unless stated.
 # Adding a friction case, a seed or a block size is an edit of this file only.
 
 # --- friction cases (ice-ice; ice-wall friction is the same, as in the paper's Table 1) ---
@@ -130,12 +130,12 @@ analysis:
     low_speed: 1.0e-3          # [m/s] the paper's "low-speed" band: energy share below this speed
   fig5_window: [0.004, null]   # [m] shear displacement window of Fig. 5 and finding 3 (null = end of run):
                                #   leaves out the start-up collapse (0.2 s at 0.02 m/s; docs/measured/fig5-diagnostics.md)
-  bootstrap:                   # 95 % intervals over seeds of each finding's metric (analysis/stats.py)
+  bootstrap:                   # 95 % intervals over seeds of each finding's metric (analysis/measures/stats.py)
     n_resamples: 10000         # [-]
     level: 0.95                # [-]
     rng_seed: 2015             # [-] the resampling is reproducible
     min_seeds: 3               # [-] fewer seeds: intervals reported, no verdict "with confidence"
-  diagnostics:                 # "why the fast energy is where it is" (analysis/diagnostics.py)
+  diagnostics:                 # "why the fast energy is where it is" (analysis/measures/diagnostics.py)
     fast_speed: 0.1            # [m/s] share of the paper measure at v >= this
     spectrum_segment: 0.03     # [m] Welch segment of the shear-force spectrum (cycles per metre)
     bump_band: 0.2             # [-] relative half-width of the band around the clump bump wavenumber

@@ -48,7 +48,7 @@ def cmd_templates(a) -> int:
 
 
 def cmd_run(a) -> int:
-    from .jobs import run_deck
+    from .setup.jobs import run_deck
 
     variables = json.loads(a.vars)
     return run_deck(a.engine, a.deck, a.rundir, variables, a.marker, expect=a.expect, resume=not a.no_resume,
@@ -56,22 +56,22 @@ def cmd_run(a) -> int:
 
 
 def cmd_run_tables(a) -> int:
-    from .tables import run_tables
+    from .tables.per_run import run_tables
 
     run_tables(a.rundir, a.case, a.size, a.seed, _cfg(a.config), a.outdir)
     return 0
 
 
 def cmd_aggregate(a) -> int:
-    from .tables import aggregate
+    from .tables.aggregate import aggregate
 
     aggregate(a.rundirs, a.outdir)
     return 0
 
 
 def cmd_figures(a) -> int:
-    from . import figures as F
-    from .io import read_table, read_timeseries
+    from .readers.io import read_table, read_timeseries
+    from .report import figures as F
 
     cfg = _cfg(a.config)
     out = Path(a.outdir)
@@ -80,7 +80,7 @@ def cmd_figures(a) -> int:
     hist = read_table(Path(a.tables) / "histogram.parquet")
     F.fig4_force(force, cfg, out / "fig4_force_displacement")
     draw_fig5(F, hist, cfg, out)
-    from .config import specimen_selection
+    from .setup.specs import specimen_selection
 
     case, seed = specimen_selection(cfg)
     specimens = []
@@ -129,8 +129,8 @@ def draw_fig5(F, hist, cfg: dict, out: Path) -> None:
 
 
 def cmd_metrics(a) -> int:
-    from .io import read_table, write_json, write_table
-    from .tables import findings
+    from .readers.io import read_table, write_json, write_table
+    from .tables.findings import findings
 
     cfg = _cfg(a.config)
     runs = read_table(a.runs)
@@ -150,8 +150,8 @@ def cmd_metrics(a) -> int:
 
 
 def cmd_report(a) -> int:
-    from .io import read_table
-    from .report import write_report
+    from .readers.io import read_table
+    from .report.campaign import write_report
 
     cfg = _cfg(a.config)
     metrics = json.loads(Path(a.metrics).read_text())
@@ -169,8 +169,8 @@ def cmd_report(a) -> int:
 
 def cmd_dt_convergence(a) -> int:
     """The time-step convergence study's report from the runs table of each factor (same order)."""
-    from . import dt_convergence as D
-    from .io import read_table
+    from .readers.io import read_table
+    from .studies import dt_convergence as D
 
     cfg = _cfg(a.config)
     factors = [float(f) for f in a.factors]
@@ -184,7 +184,7 @@ def cmd_dt_convergence(a) -> int:
 
 
 def cmd_diagnostics_summary(a) -> int:
-    from .diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
+    from .studies.diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
 
     variants = read_variants(Path(a.root))
     if not variants:

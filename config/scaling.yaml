@@ -4,7 +4,7 @@
 #
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block5.yaml
 #
-# then the scaling report over every root that ran:  .venv/bin/python -m analysis.scaling_report
+# then the scaling report over every root that ran:  .venv/bin/python -m analysis.studies.scaling_report
 # Large blocks (the paper's Fig. 5 configuration, 87 blocks), the paper's four cases, 3 seeds.
 sizes: [large]
 seeds: [1, 2, 3]

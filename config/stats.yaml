@@ -1,4 +1,4 @@
-# Statistics campaign: bootstrap intervals over seeds of each finding's metric (analysis/stats.py).
+# Statistics campaign: bootstrap intervals over seeds of each finding's metric (analysis/measures/stats.py).
 # Large blocks only (the paper's Fig. 5 configuration; ~30 s per shear run here), 8 seeds, all four
 # cases = 32 shear runs + 8 packings, ~10 min on 2 cores. Merged over config.yaml like config/ci.yaml:
 #

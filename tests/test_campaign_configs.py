@@ -6,7 +6,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from analysis.config import check_config, fig5_window, merge_configs
+from analysis.setup.checks import check_config
+from analysis.setup.specs import fig5_window
+from analysis.setup.config import merge_configs
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -41,7 +43,7 @@ def test_diagnostics_variants_are_valid_and_apart():
 
 def test_tangential_damping_variant_switches_the_shear_only():
     """tdamp_off turns the shear deck's tangential dashpot off and keeps the baseline's packing."""
-    from analysis.jobs import pack_vars, shear_vars
+    from analysis.setup.jobs import pack_vars, shear_vars
 
     base = merged("config/diagnostics.yaml", "config/diagnostics/v0.02.yaml")
     off = merged("config/diagnostics.yaml", "config/diagnostics/tdamp_off.yaml")

@@ -10,8 +10,9 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 
-from analysis.config import (ConfigError, check_config, findings_spec, merge_configs, semantic_errors,  # noqa: E402
-                             stable_dt)
+from analysis.setup.config import ConfigError, merge_configs, stable_dt  # noqa: E402
+from analysis.setup.checks import check_config, semantic_errors
+from analysis.setup.specs import findings_spec
 
 
 def base() -> dict:

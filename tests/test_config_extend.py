@@ -11,7 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from analysis.config import check_config, merge_configs, stable_dt
+from analysis.setup.checks import check_config
+from analysis.setup.config import merge_configs, stable_dt
 from test_pipeline import ROOT, SNAKEMAKE, _decks_present, copy_tree, needs_engine, needs_snakemake
 
 EXTRA = {

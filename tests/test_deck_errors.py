@@ -17,7 +17,7 @@ import pytest
 
 import yaml
 
-from analysis.config import stable_dt
+from analysis.setup.config import stable_dt
 from liggghts_run import REPO
 
 pytestmark = pytest.mark.engine
@@ -284,7 +284,7 @@ def refused_bound(out: str) -> float:
 
 
 def test_deck_dt_bound_is_the_pipelines(work, tmp_path):
-    """pack.in's bound is analysis.config.stable_dt's dt_max (rounded down to 4 digits) for both sizes."""
+    """pack.in's bound is analysis.setup.config.stable_dt's dt_max (rounded down to 4 digits) for both sizes."""
     cfg = yaml.safe_load((REPO / "config.yaml").read_text())
     for size in ("small", "large"):
         rc, out, log = run_deck(work["exe"], "pack.in", tmp_path, {**CI, "size": size, "dt": "1e-3",

@@ -1,4 +1,4 @@
-"""Issue 22, section 2: the run interface declared once (analysis/params.py).
+"""Issue 22, section 2: the run interface declared once (analysis/setup/deck_registry.py).
 
 (a) the generated blocks of inputs/lib/vars.in, checks.in, checks.sh and docs/decks.md are what the
     registry gives (tools/make_deck_interface.py --check);
@@ -22,9 +22,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from analysis.config import merge_configs
-from analysis.jobs import pack_vars, shear_vars
-from analysis.params import BOTH, PARAMS, SHEAR, Param, param
+from analysis.setup.config import merge_configs
+from analysis.setup.jobs import pack_vars, shear_vars
+from analysis.setup.deck_param import BOTH, SHEAR, Param
+from analysis.setup.deck_registry import PARAMS, param
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
@@ -154,7 +155,8 @@ def test_a_new_row_reaches_the_decks_the_checks_and_the_docs(tmp_path):
     assert ('print "ERROR: foo_mode = blunt is not allowed (allowed: sharp = a sharp one, soft = a soft one)"'
             in _checks_sh(root, params, foo_mode="blunt"))
     # and the pipeline gives them to the decks of their rows
-    from analysis.params import Ctx, deck_vars
+    from analysis.setup.deck_param import Ctx
+    from analysis.setup.deck_registry import deck_vars
     ctx = Ctx(yaml.safe_load((ROOT / "config.yaml").read_text()), "small", 1, "t", case="ratedep", pack_dir="p")
     assert deck_vars("pack", ctx, params)["foo_len"] == "0.25" and "foo_mode" not in deck_vars("pack", ctx, params)
     assert deck_vars("shear", ctx, params)["foo_mode"] == "soft"
@@ -247,10 +249,28 @@ def _legacy_jobs():
                              text=True, check=True).stdout
     except (subprocess.CalledProcessError, FileNotFoundError):
         pytest.skip(f"no git history with {LEGACY} (a shallow clone)")
-    mod = types.ModuleType("analysis._jobs_legacy")
-    mod.__package__ = "analysis"
+    mod = types.ModuleType("_legacy_analysis.jobs")
+    mod.__package__ = _legacy_package()
     exec(compile(src, f"{LEGACY}:analysis/jobs.py", "exec"), mod.__dict__)
     return mod
+
+
+def _legacy_package() -> str:
+    """A package for the legacy jobs.py's relative imports (``.io``, ``.config``: the flat analysis/ of
+    then), holding today's modules under the old names: io = analysis.readers.io, config = the names of
+    analysis.setup's schema, config, specs and checks together."""
+    from analysis.readers import io
+    from analysis.setup import checks, config, schema, specs
+
+    name = "_legacy_analysis"
+    if name not in sys.modules:
+        pkg = types.ModuleType(name)
+        pkg.__path__ = []
+        flat = types.ModuleType(f"{name}.config")
+        for m in (schema, config, specs, checks):
+            flat.__dict__.update({k: v for k, v in vars(m).items() if not k.startswith("__")})
+        sys.modules[name], sys.modules[f"{name}.io"], sys.modules[f"{name}.config"] = pkg, io, flat
+    return name
 
 
 def _configs():

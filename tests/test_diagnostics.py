@@ -1,9 +1,9 @@
-"""Diagnostics of a run (analysis/diagnostics.py) on synthetic signals with known answers."""
+"""Diagnostics of a run (analysis/measures/diagnostics.py) on synthetic signals with known answers."""
 import numpy as np
 import pytest
 
-from analysis import diagnostics as D
-from analysis.fig5 import EnergyMap, band_fraction, energy_share_above
+from analysis.measures import diagnostics as D
+from analysis.measures.two_clouds import EnergyMap, band_fraction, energy_share_above
 
 
 def test_bump_spacing_from_the_template_grid():

@@ -1,12 +1,12 @@
-"""The diagnostics variants side by side (analysis/diagnostics_summary.py): synthetic runs tables."""
+"""The diagnostics variants side by side (analysis/studies/diagnostics_summary.py): synthetic runs tables."""
 import math
 
 import pandas as pd
 import pytest
 
 from analysis.cli import main
-from analysis.diagnostics_summary import (COLUMNS, answer_lines, read_variants, seed_scatter, spread,
-                                          summary_markdown, summary_table)
+from analysis.studies.diagnostics_summary import (COLUMNS, answer_lines, read_variants, seed_scatter, spread,
+                                                  summary_markdown, summary_table)
 
 
 def runs(fast: float, viscous: float, cases=("mu0.1", "ratedep")) -> pd.DataFrame:

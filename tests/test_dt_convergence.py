@@ -1,4 +1,4 @@
-"""The time-step convergence study (issue 21, 1b; analysis/dt_convergence.py, workflow/rules/dt_convergence.smk).
+"""The time-step convergence study (issue 21, 1b; analysis/studies/dt_convergence.py, workflow/rules/dt_convergence.smk).
 
 * fast: the paired statistics on synthetic seeds with known answers; the verdict; the study's DAG (dry run):
   the same packing per seed sheared at each factor x dt, the campaign's jobs unchanged;
@@ -15,10 +15,11 @@ import pandas as pd
 import pytest
 import yaml
 
-from analysis import dt_convergence as D
-from analysis import stats as S
-from analysis.config import findings_spec, merge_configs
-from analysis.jobs import shear_vars
+from analysis.studies import dt_convergence as D
+from analysis.measures import stats as S
+from analysis.setup.specs import findings_spec
+from analysis.setup.config import merge_configs
+from analysis.setup.jobs import shear_vars
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -126,7 +127,7 @@ def test_report_carries_the_stamp_and_the_numbers():
     for s in ("abc123", "feedbeef", "snakemake --cores 2", "**beyond**", "### finding 1", "### energy books"):
         assert s in md
     m = _metric(res["sizes"]["large"], "mean shear force [N/m], mu0.4")
-    assert D._level_cell(m["levels"]["0.5"]) in md
+    assert D.level_cell(m["levels"]["0.5"]) in md
 
 
 def test_shear_dt_only_changes_dt_and_the_histogram_steps():
@@ -197,7 +198,7 @@ def test_the_campaign_dag_has_no_study_job():
 def test_ci_study_end_to_end(tmp_path):
     from test_pipeline import copy_tree
 
-    from analysis.metrics import mean_shear_force
+    from analysis.measures.metrics import mean_shear_force
 
     work = copy_tree(tmp_path / "repo")
     subprocess.run(["git", "init", "-q"], cwd=work, check=True)      # the stamp reads the commit of the tree

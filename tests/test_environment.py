@@ -85,7 +85,7 @@ _BARE_CALL = re.compile(r"""(\[\s*["'](python3?|pip3?)["']|["'](python3?|pip3?) 
 def test_no_bare_interpreter_in_sources():
     """Static companion of the runs above, for code paths they do not reach."""
     bad = []
-    files = [*ROOT.glob("tests/*.py"), *ROOT.glob("tools/*.py"), *ROOT.glob("analysis/*.py"),
+    files = [*ROOT.glob("tests/*.py"), *ROOT.glob("tools/*.py"), *ROOT.glob("analysis/**/*.py"),
              *ROOT.glob("workflow/rules/*.smk"), ROOT / "Snakefile", ROOT / "Makefile"]
     for f in files:
         if f.name == Path(__file__).name:

@@ -1,4 +1,4 @@
-"""Unit tests of analysis/fig5.py (the 2D test of finding 3) on synthetic energy maps.
+"""Unit tests of analysis/measures/two_clouds.py (the 2D test of finding 3) on synthetic energy maps.
 
 Maps are built on the engine's default grid (log v: -9..0 in 90 bins of 0.1 decade; log F: -3..4 in
 70 bins) from Gaussian clouds with known energies, so each verdict is known in advance.
@@ -7,8 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.fig5 import (EnergyMap, energy_map, energy_share_below, key_saddles, local_maxima, rebin,
-                           two_clouds, two_clouds_at_two_widths)
+from analysis.measures.two_clouds import (EnergyMap, energy_map, energy_share_below, key_saddles, local_maxima,
+                                          rebin, two_clouds, two_clouds_at_two_widths)
 
 VE = np.linspace(-9, 0, 91)
 FE = np.linspace(-3, 4, 71)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 
-from analysis.friction import friction_coefficient
+from analysis.measures.friction import friction_coefficient
 
 
 def test_paper_branches():

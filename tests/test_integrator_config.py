@@ -8,8 +8,10 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from analysis.config import ConfigError, check_config, schema_default  # noqa: E402
-from analysis.jobs import pack_vars  # noqa: E402
+from analysis.setup.config import ConfigError  # noqa: E402
+from analysis.setup.checks import check_config  # noqa: E402
+from analysis.setup.schema import schema_default  # noqa: E402
+from analysis.setup.jobs import pack_vars  # noqa: E402
 
 
 def base() -> dict:

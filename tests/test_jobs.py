@@ -1,11 +1,11 @@
-"""analysis/jobs.py: a run folder is resumed only by the same deck, variables and engine build.
+"""analysis/setup/jobs.py: a run folder is resumed only by the same deck, variables and engine build.
 
 The "engine" here is a stand-in shell script (the job runner treats the engine as an opaque command);
 the real engine and decks are exercised by the engine and campaign tiers."""
 import json
 from pathlib import Path
 
-from analysis.jobs import engine_key, run_deck
+from analysis.setup.jobs import engine_key, run_deck
 
 
 def fake_engine(root: Path, key: str) -> Path:

@@ -5,9 +5,10 @@ import pandas as pd
 import pytest
 
 
-from analysis import metrics as M  # noqa: E402
-from analysis.io import drop_rewound, read_histogram, read_timeseries  # noqa: E402
-from analysis.tables import budget_terms, findings, run_budget  # noqa: E402
+from analysis.measures import metrics as M  # noqa: E402
+from analysis.readers.io import drop_rewound, read_histogram, read_timeseries  # noqa: E402
+from analysis.tables.energy_books import budget_terms, run_budget  # noqa: E402
+from analysis.tables.findings import findings, force_ratios  # noqa: E402
 
 
 # ----------------------------------------------------------------------------- finding 1
@@ -32,9 +33,9 @@ def test_mean_shear_force_empty_window_raises():
 
 def test_force_ratios():
     cmp = dict(numerator="ratedep", denominators=("mu0.1", "mu0.4", "mu0.7"))
-    r = M.force_ratios({"ratedep": 10.0, "mu0.1": 10.0, "mu0.4": 20.0, "mu0.7": 40.0}, **cmp)
+    r = force_ratios({"ratedep": 10.0, "mu0.1": 10.0, "mu0.4": 20.0, "mu0.7": 40.0}, **cmp)
     assert r == {"ratedep/mu0.1": 1.0, "ratedep/mu0.4": 0.5, "ratedep/mu0.7": 0.25}
-    assert np.isnan(M.force_ratios({"ratedep": 1.0}, **cmp)["ratedep/mu0.4"])
+    assert np.isnan(force_ratios({"ratedep": 1.0}, **cmp)["ratedep/mu0.4"])
 
 
 # ----------------------------------------------------------------------------- finding 2
@@ -261,7 +262,7 @@ def test_findings_use_forces_per_metre():
 
 
 def test_low_speed_comparison_states_the_papers_reading():
-    from analysis.tables import low_speed_comparison
+    from analysis.tables.findings import low_speed_comparison
 
     # the notes' steady-window block-pair numbers: 2.7 %, 5.4 %, 10.2 %
     r = low_speed_comparison({"mu0.1": 0.027, "ratedep": 0.054, "mu0.7": 0.102}, "ratedep", "mu0.7", "mu0.1")

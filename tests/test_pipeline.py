@@ -22,8 +22,8 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 
 from analysis import cli
-from analysis.config import merge_configs
-from analysis.metrics import mean_shear_force
+from analysis.setup.config import merge_configs
+from analysis.measures.metrics import mean_shear_force
 from liggghts_run import check_resumed_shear, kill_between_checkpoints, read_resume_state
 
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -414,10 +414,10 @@ def test_snakemake_lint_has_only_the_answered_lint():
 
 
 def test_run_tables_take_dt_g_and_thickness_from_the_runs_run_state(tmp_path):
-    """analysis.tables.run_state: dt and g are the variables the shear was given (a left-out one: the deck
-    default of analysis/params.py), the thickness the template's blk_t, else its packing's pack_info.csv;
+    """analysis.tables.per_run.run_state: dt and g are the variables the shear was given (a left-out one: the deck
+    default of analysis/setup/deck_registry.py), the thickness the template's blk_t, else its packing's pack_info.csv;
     without run_state.json the message says where it comes from."""
-    from analysis.tables import run_state
+    from analysis.tables.per_run import run_state
 
     run, tdir, pack = tmp_path / "run", tmp_path / "tmpl", tmp_path / "pack"
     for d in (run, tdir, pack):

@@ -3,7 +3,7 @@
 a fixed overlap (Fn = kn delta0 = 4 N) and dragged along a static wall at prescribed speeds, so the
 contact's slip speed is exactly the speed set.
 
-Closed forms come from analysis/rate_state.py (written from the equations). Tolerances:
+Closed forms come from analysis/measures/rate_state.py (written from the equations). Tolerances:
   * 1e-6 relative where the engine's value is the law evaluated at a known (v, theta): the spring is
     at the Coulomb limit, theta at constant v is integrated exactly per step, so only round-off of
     ~1e5 steps remains (~1e-12; 1e-6 leaves room and still catches any wrong term, which is >= 1e-3);
@@ -20,7 +20,7 @@ import shutil
 import numpy as np
 import pytest
 
-from analysis.rate_state import RateState
+from analysis.measures.rate_state import RateState
 from liggghts_run import DECKS, REPO, run_cpp_unit, run_deck, thermo_blocks
 
 FN = 4.0          # kn delta0 = 4e6 N/m x 1e-6 m
@@ -272,8 +272,9 @@ def _config():
 
 
 def test_ratestate_case_config_and_deck_variables():
-    from analysis.config import ConfigError, check_config
-    from analysis.jobs import shear_vars
+    from analysis.setup.config import ConfigError
+    from analysis.setup.checks import check_config
+    from analysis.setup.jobs import shear_vars
 
     cfg = _config()
     check_config(cfg)

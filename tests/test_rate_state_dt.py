@@ -23,7 +23,7 @@ import re
 
 import pytest
 
-from analysis.rate_state import RateState
+from analysis.measures.rate_state import RateState
 from liggghts_run import DECKS, run_deck
 
 SLIDER = DECKS / "spring_slider.in"

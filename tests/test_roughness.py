@@ -1,4 +1,4 @@
-"""Roughness of the block models (analysis/roughness.py, inputs/roughness/drag.in, docs/shape.md).
+"""Roughness of the block models (analysis/measures/roughness.py, inputs/roughness/drag.in, docs/shape.md).
 
 Unit tests: the metrics on synthetic signals with analytic answers, and the Rayleigh test of the
 drop phases. Engine tests: the drag deck on a flat floor (bed none) gives the analytic answer of a
@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import roughness as R
+from analysis.measures import roughness as R
 from liggghts_run import REPO
 
 DECK = REPO / "inputs" / "roughness" / "drag.in"
@@ -299,7 +299,7 @@ def test_today_s_clumps_on_a_fixed_bed(engine, tmp_path):
       second order in theta the modulation grows as (1 + mu^2) and the mean excess is mu (1 + mu^2) <theta^2>,
       with <theta^2> = std(Ft/Fn)^2 at mu = 0: amplitude ratio to 5 %, excess to 0.003 absolute (the
       third-order terms at std 0.11: ~ mu theta^3 ~ 5e-4, and the excess's own pin tolerance)."""
-    from analysis.templates import block_props, shape_metrics
+    from analysis.setup.geometry import block_props, shape_metrics
     bp = block_props(0.04, 0.06, 2, 2.0)
     bump = shape_metrics(0.04, 0.06, bp["d"], bp["n"], bp["m"], bp["s_a"], bp["s_b"])["bump_long"]
     got = {}

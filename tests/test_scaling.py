@@ -1,4 +1,4 @@
-"""Scale rules of the scaling study (analysis/scaling.py, docs/scaling.md) against analytic answers, the
+"""Scale rules of the scaling study (analysis/studies/scaling.py, docs/scaling.md) against analytic answers, the
 configurations they write (config/scaling/*.yaml), dt: auto, and a dry run of each configuration."""
 import math
 import subprocess
@@ -8,9 +8,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from analysis import scaling as SC
-from analysis.config import ConfigError, check_config, merge_configs, resolve_auto_dt, size_dt, stable_dt
-from analysis.jobs import pack_vars, shear_vars
+from analysis.studies import scaling as SC
+from analysis.setup.config import ConfigError, merge_configs, resolve_auto_dt, size_dt, stable_dt
+from analysis.setup.checks import check_config
+from analysis.setup.jobs import pack_vars, shear_vars
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -33,7 +34,7 @@ def variant(name: str) -> dict:
 @pytest.mark.parametrize("s", [0.5, 5.0, 25.0])
 def test_dt_c_grows_with_the_block_factor(s):
     # docs/pipeline.md: m*/k = rho w h / (2 n_sph E) does not depend on t, so dt_c ~ sqrt(w h) ~ s; the
-    # same numbers from analysis.config.stable_dt on the scaled config (rounding only: 1e-12)
+    # same numbers from analysis.setup.config.stable_dt on the scaled config (rounding only: 1e-12)
     b = base()
     scaled = merge_configs(b, SC.scaled_config(b, block=s))
     ratio = stable_dt(scaled, "large")["dt_c"] / stable_dt(b, "large")["dt_c"]
@@ -190,7 +191,7 @@ def test_dry_run_of_each_config(name):
 
 # ----------------------------------------------------------------------------- the report's pure parts
 def test_log_steps_sums_every_run(tmp_path):
-    from analysis.scaling_report import log_steps
+    from analysis.studies.scaling_report import log_steps
 
     log = tmp_path / "log.liggghts"
     log.write_text("Loop time of 3.76e-07 on 1 procs for 0 steps with 740 atoms, finish time x\n"
@@ -202,7 +203,7 @@ def test_log_steps_sums_every_run(tmp_path):
 
 
 def test_box_plan_is_blocks_times_steps_over_the_measured_rate():
-    from analysis.scaling_report import box_plan
+    from analysis.studies.scaling_report import box_plan
 
     src = {"name": "box2", "steps_estimate": 7.5e5, "cost": {"block_steps_per_s": 1.0e6, "block_steps_per_cpu_s": 2.0e6,
                                                               "steps_mean": 9.0e5}}

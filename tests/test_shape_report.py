@@ -1,4 +1,4 @@
-"""The shape study's report (analysis/shape_report.py): its judgements on known inputs, and the
+"""The shape study's report (analysis/studies/shape_report.py): its judgements on known inputs, and the
 study's config files load, validate and give each model its own output root."""
 import math
 from pathlib import Path
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import yaml
 
-from analysis import shape_report as SR
-from analysis.config import check_config
+from analysis.studies import shape_report as SR
+from analysis.setup.checks import check_config
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -115,7 +115,7 @@ def test_energy_closure_reads_the_runs_table(tmp_path):
 def test_superquadric_outline_is_the_superellipse():
     """Fig. 2's outline of a superquadric block: every vertex on |u/hx|^n + |v/hy|^n = 1 in the body
     frame, the extreme points at the half-axes, turned by theta."""
-    from analysis.figures import superquadric_outline
+    from analysis.report.figures import superquadric_outline
     p = superquadric_outline(0.1, 0.2, 0.03, 0.02, 8.0, 0.0)
     u, v = p[:, 0] - 0.1, p[:, 1] - 0.2
     np.testing.assert_allclose(np.abs(u / 0.03) ** 8 + np.abs(v / 0.02) ** 8, 1.0, rtol=1e-12)

@@ -1,8 +1,8 @@
-"""Bootstrap intervals (analysis/stats.py) on samples of known distributions, seeded."""
+"""Bootstrap intervals (analysis/measures/stats.py) on samples of known distributions, seeded."""
 import numpy as np
 import pytest
 
-from analysis import stats as S
+from analysis.measures import stats as S
 
 
 def test_interval_of_a_normal_mean_has_the_textbook_width():

@@ -73,7 +73,7 @@ def sq(tmp_path_factory):
 
 def test_superquadric_template_mass_is_rho_area_thickness(sq):
     """make_templates' density gives each block the mass rho x superellipse area x t (module docstring of
-    analysis/templates.py); the engine computes the mass from its 3D volume. Exact in the engine (1e-15
+    analysis/setup/geometry.py); the engine computes the mass from its 3D volume. Exact in the engine (1e-15
     printed with mass[1]); the dump has 6 significant digits, so 1e-5 here."""
     iv = info_vars(sq["tdir"])
     a, b, t, n = iv["blk_a"], iv["blk_b"], iv["blk_t"], iv["blk_n"]

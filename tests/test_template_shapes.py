@@ -1,4 +1,4 @@
-"""Smoother clumps of the template generator (analysis/templates.py: --layout perimeter, --ratio,
+"""Smoother clumps of the template generator (analysis/setup/templates.py: --layout perimeter, --ratio,
 --corner-radius) and the analytic shape of every template (area error, bump height, nesting angle,
 sphere count) against direct geometry."""
 import math
@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.config import block_geometry
-from analysis.templates import block_props, grid, shape_error, shape_metrics
+from analysis.setup.config import block_geometry
+from analysis.setup.geometry import block_props, grid, shape_error, shape_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 TOOL = ROOT / "tools" / "make_templates.py"

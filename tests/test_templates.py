@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from analysis import cli
-from analysis.config import block_geometry
+from analysis.setup.config import block_geometry
 
 ROOT = Path(__file__).resolve().parent.parent
 TOOL = ROOT / "tools" / "make_templates.py"
@@ -78,11 +78,11 @@ def test_templates_rule_passes_config(tmp_path):
 
 
 def test_superquadric_volume_and_area_limits():
-    """analysis.templates' superquadric formulas against their closed forms: blockiness 2 is the
+    """analysis.setup.geometry's superquadric formulas against their closed forms: blockiness 2 is the
     ellipsoid (4/3 pi abc) and the ellipse (pi a b / 4 of the full sides); n -> infinity the box and
     the rectangle; and the block's mass is rho x area x t for any n (the density makes it so)."""
     import math
-    from analysis.templates import superellipse_area, superquadric_props, superquadric_volume
+    from analysis.setup.geometry import superellipse_area, superquadric_props, superquadric_volume
     assert superquadric_volume(0.03, 0.02, 0.01, 2.0) == pytest.approx(4 / 3 * math.pi * 0.03 * 0.02 * 0.01, rel=1e-12)
     assert superellipse_area(0.04, 0.06, 2.0) == pytest.approx(math.pi * 0.02 * 0.03, rel=1e-12)
     assert superquadric_volume(0.03, 0.02, 0.01, 1e4) == pytest.approx(8 * 0.03 * 0.02 * 0.01, rel=1e-3)

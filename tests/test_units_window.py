@@ -1,4 +1,4 @@
-"""Per-metre conversion (analysis/units.py) and window histograms from snapshots (analysis/window.py),
+"""Per-metre conversion (analysis/readers/units.py) and window histograms from snapshots (analysis/readers/window.py),
 on synthetic histogram tables whose answers are known."""
 import json
 
@@ -6,12 +6,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.fig5 import energy_map
-from analysis.io import read_histogram
-from analysis.units import (force_per_metre, histogram_per_metre, histogram_thickness, thickness_from_info,
-                            thickness_from_pack_info)
-from analysis.window import (histogram_difference, nearest_snapshot, snapshot_files, step_displacement,
-                             window_histogram)
+from analysis.measures.two_clouds import energy_map
+from analysis.readers.io import read_histogram
+from analysis.readers.units import (force_per_metre, histogram_per_metre, histogram_thickness, thickness_from_info,
+                                    thickness_from_pack_info)
+from analysis.readers.window import (histogram_difference, nearest_snapshot, snapshot_files, step_displacement,
+                                     window_histogram)
 
 COLS = ["contact", "iv", "if", "logv_lo", "logv_hi", "logf_lo", "logf_hi", "e_paper", "e_friction",
         "e_paper_slip", "e_paper_stick"]

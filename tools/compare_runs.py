@@ -34,7 +34,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from analysis.io import read_timeseries  # noqa: E402
+from analysis.readers.io import read_timeseries  # noqa: E402
 
 JAM_SHARE = 0.05
 

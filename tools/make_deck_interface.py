@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Write the deck interface from the registry analysis/params.py (issue 22, section 2).
+"""Write the deck interface from the registry analysis/setup/deck_registry.py (issue 22, section 2).
 
     .venv/bin/python tools/make_deck_interface.py            # (re)write the generated blocks
     .venv/bin/python tools/make_deck_interface.py --check    # exit 1 if a block differs from the registry
@@ -25,7 +25,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from analysis.params import PARAMS, Param, records  # noqa: E402
+from analysis.setup.deck_registry import PARAMS, records  # noqa: E402
+from analysis.setup.deck_param import Param  # noqa: E402
 
 TOOL = "tools/make_deck_interface.py"
 BEGIN = "BEGIN GENERATED{} by " + TOOL + " from analysis/params.py: edit the registry, not this block"
@@ -107,7 +108,7 @@ RECORD_LISTS = (("pack_record", "pack_record"), ("pack_match", "pack_match"), ("
 
 
 def _records(params: list[Param]) -> dict[str, list[str]]:
-    """analysis.params.records, refusing a recorded row checks.sh is not given (it could not record it)."""
+    """analysis.setup.deck_registry.records, refusing a recorded row checks.sh is not given (it could not record it)."""
     passed = {p.name for p in _in_vars(params)} | {w.split("=")[0] for w in CHECK_EXTRAS.split()}
     for p in params:
         if (p.pack or p.resume) and p.name not in passed:
@@ -136,7 +137,7 @@ def _names(names: list[str]) -> str:
 
 
 def docs_records_block(params: list[Param]) -> list[str]:
-    from analysis.params import RECORDED
+    from analysis.setup.deck_registry import RECORDED
     rec = _records(params)
     only_rec = [n for n in rec["pack_record"] if n not in rec["pack_match"]]
     extra = "; ".join(f"`{r.name}` {r.doc}" for r in RECORDED if r.source == "template")
@@ -197,7 +198,7 @@ def main(argv: list[str] | None = None, root: Path = REPO, params: list[Param] =
             (root / path).write_text(new)
             print(f"wrote {path}")
     if bad:
-        print(f"differ from analysis/params.py (rerun {TOOL}, or make deck-interface): " + ", ".join(bad),
+        print(f"differ from analysis/setup/deck_registry.py (rerun {TOOL}, or make deck-interface): " + ", ".join(bad),
               file=sys.stderr)
         return 1
     return 0

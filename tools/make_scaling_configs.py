@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Write config/scaling/*.yaml from the scale rules of analysis/scaling.py (docs/scaling.md).
+"""Write config/scaling/*.yaml from the scale rules of analysis/studies/scaling.py (docs/scaling.md).
 
     .venv/bin/python tools/make_scaling_configs.py            # (re)write the files
     .venv/bin/python tools/make_scaling_configs.py --check    # exit 1 if a file differs from the rules
@@ -17,8 +17,8 @@ import yaml
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from analysis.config import merge_configs  # noqa: E402
-from analysis.scaling import scaled_config  # noqa: E402
+from analysis.setup.config import merge_configs  # noqa: E402
+from analysis.studies.scaling import scaled_config  # noqa: E402
 
 # name: (series, block factor, box factor, speed factor, seeds or None = the base's, extra keys, comment)
 VARIANTS = {
@@ -50,7 +50,7 @@ def variant(base: dict, name: str) -> dict:
 def render(base: dict, name: str) -> str:
     comment = VARIANTS[name][-1]
     head = (f"# Scaling variant {name}: {comment}.\n"
-            f"# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):\n"
+            f"# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):\n"
             f"#   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/{name}.yaml\n")
     return head + yaml.safe_dump(variant(base, name), sort_keys=False, default_flow_style=None, width=100)
 

@@ -1,7 +1,7 @@
 """The shape study (docs/shape.md) in one command: for each block model of config/shape/ (or those
 named), the campaign of config/shape.yaml + config/shape/<model>.yaml (Snakemake, one job at a time,
 nice 10), the roughness drag tests of the model's template (inputs/roughness/drag.in, one at a time,
-nice 10), then the report results/shape/report.md (analysis/shape_report.py).
+nice 10), then the report results/shape/report.md (analysis/studies/shape_report.py).
 
     .venv/bin/python tools/shape_study.py                    # everything (skips what is done)
     .venv/bin/python tools/shape_study.py --models clump smooth --report-only
@@ -23,8 +23,9 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from analysis import shape_report as SR  # noqa: E402
-from analysis.config import check_config, engine_binary  # noqa: E402
+from analysis.studies import shape_report as SR  # noqa: E402
+from analysis.setup.checks import check_config  # noqa: E402
+from analysis.setup.config import engine_binary  # noqa: E402
 
 # the drag tests of every model: (bed, mu); free blocks need friction to stay in place (at mu = 0 the
 # pressed bed blocks are squeezed out of the row)

@@ -1,5 +1,5 @@
 # Scaling variant block25: blocks 1 x 1.5 m (metre scale) in a 15 x 10 m box, 0.02 m/s.
-# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):
+# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block25.yaml
 block_sizes:
   large: {width: 1.0, height: 1.5, resolution: 2, ratio: 2, orientations: 12, dt: auto}

@@ -1,5 +1,5 @@
 # Scaling variant block25v: blocks x25 sheared at 0.5 m/s (speed scaled with size).
-# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):
+# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block25v.yaml
 block_sizes:
   large: {width: 1.0, height: 1.5, resolution: 2, ratio: 2, orientations: 12, dt: auto}

@@ -1,5 +1,5 @@
 # Scaling variant block5: blocks 20 x 30 cm in a 3 x 2 m box, 0.02 m/s.
-# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):
+# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/block5.yaml
 block_sizes:
   large: {width: 0.2, height: 0.3, resolution: 2, ratio: 2, orientations: 12, dt: auto}

@@ -1,5 +1,5 @@
 # Scaling variant box2: the paper's blocks in a 1.2 x 0.8 m box (about 4x the blocks).
-# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):
+# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/box2.yaml
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}

@@ -1,5 +1,5 @@
 # Scaling variant box4: the paper's blocks in a 2.4 x 1.6 m box (about 16x the blocks): through SLURM, docs/scaling.md.
-# Written by tools/make_scaling_configs.py from analysis/scaling.py's rules (do not edit by hand):
+# Written by tools/make_scaling_configs.py from analysis/studies/scaling.py's rules (do not edit by hand):
 #   .venv/bin/snakemake --cores 2 --configfile config/scaling.yaml config/scaling/box4.yaml
 block_sizes:
   large: {width: 0.04, height: 0.06, resolution: 2, ratio: 2, orientations: 12, dt: auto}

@@ -6,7 +6,7 @@
 # Every packing of sizes x seeds (made once, at the size's dt) is sheared with every case at each factor of
 # dt_convergence.factors x block_sizes.<size>.dt (the shear deck's own -var dt; re-consolidation included);
 # results/dt_convergence/report.md puts the findings' metrics at dt and dt/2 side by side with their seed
-# scatter (workflow/rules/dt_convergence.smk, analysis/dt_convergence.py). 4 cases x 2 dt x 3 seeds = 24
+# scatter (workflow/rules/dt_convergence.smk, analysis/studies/dt_convergence.py). 4 cases x 2 dt x 3 seeds = 24
 # shears + 3 packings of large blocks, the full box.
 study: dt_convergence     # `snakemake` without a target makes this study's report
 results: results/dt_convergence

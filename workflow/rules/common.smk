@@ -16,11 +16,12 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from analysis.config import (ConfigError, block_blockiness, block_layout, block_model,
-                             block_orientations, check_config, engine_binary, resolve_auto_dt, size_dt,
-                             specimen_selection)
-from analysis.dt_convergence import factor_label
-from analysis.jobs import pack_vars, shear_vars
+from analysis.setup.config import (ConfigError, block_blockiness, block_layout, block_model, block_orientations,
+                                   engine_binary, resolve_auto_dt, size_dt)
+from analysis.setup.checks import check_config
+from analysis.setup.specs import specimen_selection
+from analysis.studies.dt_convergence import factor_label
+from analysis.setup.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
 try:
@@ -100,7 +101,7 @@ def engine_tree(folder):
 
 def run_tables_config(size):
     """The run-tables job's config of a block size: analysis, block, snapshot tolerance (the run's time
-    step, gravity, template, packing and thickness: its run_state.json, analysis.tables.run_state)."""
+    step, gravity, template, packing and thickness: its run_state.json, analysis.tables.per_run.run_state)."""
     return {"analysis": config["analysis"],
             "block": config["block_sizes"][size],
             # a window edge matches a histogram snapshot within half a histogram interval

@@ -1,12 +1,13 @@
 # Block templates, packings (size x seed) and shear runs (case x size x seed).
 # pack and shear declare only a marker complete.json: the run folder (checkpoints included) is managed
-# by analysis.jobs.run_deck, so Snakemake never deletes the checkpoints of a killed run.
+# by analysis.setup.jobs.run_deck, so Snakemake never deletes the checkpoints of a killed run.
 
 
 rule templates:
     input:
         "tools/make_templates.py",
-        "analysis/templates.py",
+        "analysis/setup/templates.py",
+        "analysis/setup/geometry.py",
     output:
         tin=f"{RES}/templates/{{size}}/templates.in",
         info=f"{RES}/templates/{{size}}/info.in",

@@ -1,7 +1,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: iceshear campaign configuration
 description: >
-  Checked by snakemake.utils.validate before any job starts; analysis/config.py adds the checks a
+  Checked by snakemake.utils.validate before any job starts; analysis/setup/checks.py adds the checks a
   schema cannot express (v_low < v_high, mu_fast <= mu_slow unless allowed, selected names defined,
   window inside the shear displacement) and the cross-value checks (time step vs the contact's
   stability limit, displacement vs flange, box vs blocks, ...; formulas in docs/pipeline.md).
@@ -54,7 +54,7 @@ definitions:
       height: {$ref: "#/definitions/positive"}
       resolution: {type: integer, minimum: 1, maximum: 50}
       ratio: {type: number, minimum: 1}
-      # smoother clumps (analysis/templates.py): spheres on the perimeter only, of radius corner_radius
+      # smoother clumps (analysis/setup/geometry.py): spheres on the perimeter only, of radius corner_radius
       # (0 = the grid's, from resolution and ratio)
       layout: {type: string, enum: [grid, perimeter], default: grid}
       corner_radius: {type: number, minimum: 0, default: 0.0}

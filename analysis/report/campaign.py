@@ -2,16 +2,17 @@
 holds, where we differ from the paper and why, and one energy-budget line per run."""
 from __future__ import annotations
 
-import html
-import math
 import os
 from pathlib import Path
 
 import pandas as pd
 
-from .config import case_style, findings_spec
-from .io import write_text
-from .tables import SOURCE_LABELS
+from ..readers.io import write_text
+from ..setup.config import case_style
+from ..setup.specs import findings_spec
+from ..tables.findings import force_ratio, force_ratio_key, log_distance_key, sawtooth_ratio_key, share_ratio_key
+from ..tables.per_run import SOURCE_LABELS
+from .markdown import interval_cell, markdown_table, markdown_to_html, number
 
 
 def finding_titles(config: dict) -> dict[int, str]:
@@ -29,26 +30,8 @@ def finding_titles(config: dict) -> dict[int, str]:
     }
 
 
-def _fmt(x, p=3) -> str:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return str(x)
-    if math.isnan(x):
-        return "n/a"
-    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
-        return f"{x:.{p}e}"
-    return f"{x:.{p}g}"
-
-
 def _verdict(v) -> str:
     return {True: "**holds**", False: "**does not hold**", None: "**cannot be tested (case missing)**"}[v]
-
-
-def _table(header: list[str], rows: list[list]) -> list[str]:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return out + [""]
 
 
 # The paper's own words (Lishman & Polojärvi 2015, Discussion and conclusions, the three findings; and
@@ -70,26 +53,18 @@ PAPER_FIG5_READING = ("It seems noteworthy that the plot for rate-dependent fric
                       "separated by a lower-energy zone.")
 
 
-def _interval(iv: dict | None, p: int = 3) -> str:
-    if not iv:
-        return "n/a"
-    if iv.get("n_seeds", 0) < 2 or iv["lo"] != iv["lo"]:
-        return f"{_fmt(iv['point'], p)} (1 seed: no interval)"
-    return f"{_fmt(iv['point'], p)} [{_fmt(iv['lo'], p)}, {_fmt(iv['hi'], p)}]"
-
-
 def _intervals_table(metrics: dict, keys: list[str], verdict_key: str) -> list[str]:
     rows = []
     for iv in metrics.get("intervals", []):
         rows.append([iv["size"], next((v["n_seeds"] for v in iv["metrics"].values() if v), 0),
-                     *[_interval(iv["metrics"].get(k)) for k in keys], iv["verdicts"].get(verdict_key, "n/a")])
+                     *[interval_cell(iv["metrics"].get(k)) for k in keys], iv["verdicts"].get(verdict_key, "n/a")])
     level = metrics["intervals"][0]["level"] if metrics.get("intervals") else 0.95
     few = any(str(iv["verdicts"].get(verdict_key, "")).startswith("too few seeds") for iv in metrics.get("intervals", []))
     hint = (" For verdicts at this level, the statistics configuration runs 8 seeds: `snakemake --cores 2 "
             "--configfile config/stats.yaml` → results/stats/report (docs/pipeline.md)." if few else "")
     return ([f"Over seeds, per block size: point value and {level * 100:g} % bootstrap interval (paired over seeds, "
-             f"percentile; analysis/stats.py).{hint}", ""]
-            + _table(["size", "seeds", *keys, "verdict on the intervals"], rows))
+             f"percentile; analysis/measures/stats.py).{hint}", ""]
+            + markdown_table(["size", "seeds", *keys, "verdict on the intervals"], rows))
 
 
 def _f3_cell(g: dict, c: str) -> str:
@@ -100,9 +75,9 @@ def _f3_cell(g: dict, c: str) -> str:
     txt = v
     lobe, partner = cl.get("lobe"), cl.get("partner")
     if lobe and lobe[0] == lobe[0]:
-        txt += (f"; clouds ({_fmt(lobe[0], 2)}, {_fmt(lobe[1], 2)}) & ({_fmt(partner[0], 2)}, {_fmt(partner[1], 2)}); "
-                f"lobe {_fmt(g['lobe_ratio'].get(c), 2)}, saddle {_fmt(g['saddle_ratio'].get(c), 2)}, "
-                f"Δlog v {_fmt(g['separation'].get(c), 2)}")
+        txt += (f"; clouds ({number(lobe[0], 2)}, {number(lobe[1], 2)}) & ({number(partner[0], 2)}, {number(partner[1], 2)}); "
+                f"lobe {number(g['lobe_ratio'].get(c), 2)}, saddle {number(g['saddle_ratio'].get(c), 2)}, "
+                f"Δlog v {number(g['separation'].get(c), 2)}")
     return txt
 
 
@@ -125,7 +100,7 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
         th = runs.groupby("size")["thickness"].first()
         L += ["**Units.** Forces are per metre of out-of-plane thickness (N/m), as in the paper's 2D model: the "
               "engine's forces (N per model thickness t) divided by t = " +
-              ", ".join(f"{_fmt(t * 1e3, 3)} mm ({s})" for s, t in th.items()) +
+              ", ".join(f"{number(t * 1e3, 3)} mm ({s})" for s, t in th.items()) +
               ". Fig. 5 force axes are log10 of N/m, energies J/m.", ""]
     L += ["## Figures", ""]
     for key, cap in (("fig1", "Fig. 1: friction law μ(v) and the constant cases."),
@@ -152,11 +127,11 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
           f"{config['analysis']['force_window'][0]}–{config['analysis']['force_window'][1]} m of displacement.", ""]
     rows = []
     for g in groups:
-        rows.append([g["size"], g["seed"], *[_fmt(g["mean_shear_force"].get(c)) for c in cases],
-                     *[_fmt(g["ratios"].get(k)) for k in ratio_keys],
+        rows.append([g["size"], g["seed"], *[number(g["mean_shear_force"].get(c)) for c in cases],
+                     *[number(g["ratios"].get(k)) for k in ratio_keys],
                      _verdict(g["finding1"])])
-    L += _table(["size", "seed", *[f"F̄ {lab[c]} [N/m]" for c in cases], *ratio_keys, "finding 1"], rows)
-    L += _intervals_table(metrics, [f"force_ratio {k}" for k in ratio_keys], "finding1")
+    L += markdown_table(["size", "seed", *[f"F̄ {lab[c]} [N/m]" for c in cases], *ratio_keys, "finding 1"], rows)
+    L += _intervals_table(metrics, [force_ratio_key(ref, c) for c in sp["compared"]], "finding1")
     # ---- finding 2
     L += ["## " + titles[2], "", f"**The paper:** “{PAPER_FINDINGS[2]}”", "",
           f"**Reference points on our axes:** none numeric; read as sawtooth_index({ref}) / "
@@ -168,16 +143,16 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
     rows = []
     for g in groups:
         rows.append([g["size"], g["seed"],
-                     *[f"{_fmt(g['sawtooth_index'].get(c))} ({_fmt(g['drops_per_cm'].get(c), 2)}/cm, HF {_fmt(g['hf_fluctuation'].get(c), 2)})"
+                     *[f"{number(g['sawtooth_index'].get(c))} ({number(g['drops_per_cm'].get(c), 2)}/cm, HF {number(g['hf_fluctuation'].get(c), 2)})"
                        for c in cases],
                      _verdict(g["finding2"]), {True: "yes", False: "no", None: "n/a"}[g["finding2_clearest"]]])
-    L += _table(["size", "seed", *[f"{lab[c]}: index (drops, HF)" for c in cases], "finding 2", "clearest of all"], rows)
-    L += _intervals_table(metrics, [f"sawtooth_ratio {ref}/{sp['baseline2']}"], "finding2")
+    L += markdown_table(["size", "seed", *[f"{lab[c]}: index (drops, HF)" for c in cases], "finding 2", "clearest of all"], rows)
+    L += _intervals_table(metrics, [sawtooth_ratio_key(ref, sp["baseline2"])], "finding2")
     # ---- finding 3
     L += ["## " + titles[3], "", f"**The paper:** “{PAPER_FINDINGS[3]}” And, reading its Fig. 5: “{PAPER_FIG5_READING}”", "",
           "**Reference points on our axes** (log10 v [m/s], log10 F [N/m]): the paper's clouds at (−4, 2) and "
           "(−2, 1), red + in Fig. 5.", "",
-          f"Criterion (2D test, analysis/fig5.py): {metrics['criteria']['finding3']}. A cell reads "
+          f"Criterion (2D test, analysis/measures/two_clouds.py): {metrics['criteria']['finding3']}. A cell reads "
           "verdict; the two clouds (log v, log F) tested; lobe = the smaller cloud's smoothed density / the map's "
           "maximum; saddle = the lowest level on the best path to the higher cloud / the lobe's density; Δlog v "
           f"their distance in decades. 'undetermined' = the verdict differs between the bin widths.", ""]
@@ -187,25 +162,25 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
                      ", ".join(sorted({SOURCE_LABELS.get(v, v) for v in g["f3_source"].values() if isinstance(v, str)})),
                      ", ".join(sorted({f"{v}" for v in g["f3_window"].values() if isinstance(v, str)})),
                      _verdict(g["finding3"]) if g["finding3"] is not None else f"**{g['finding3_status']}**"])
-    L += _table(["size", "seed", *[lab[c] for c in cases], "histogram", "window", "finding 3"], rows)
+    L += markdown_table(["size", "seed", *[lab[c] for c in cases], "histogram", "window", "finding 3"], rows)
     L += _intervals_table(metrics, [f"{k} {c}" for k in ("lobe_ratio", "saddle_ratio") for c in (ref, b3)], "finding3")
     L += [f"**Low-speed share** (the paper's “extends to lower speeds than μ = 0.1”, “most similar to μ = 0.7”): "
           f"{metrics['criteria']['finding3_shares']}.", ""]
     rows = []
     for g in groups:
         d = g["finding3_shares_detail"]
-        rows.append([g["size"], g["seed"], *[_fmt(g["share_below_low_speed"].get(c), 3) for c in cases],
+        rows.append([g["size"], g["seed"], *[number(g["share_below_low_speed"].get(c), 3) for c in cases],
                      {True: "yes", False: "no", None: "n/a"}[d["above_baseline"]],
                      {True: "yes", False: "no", None: "n/a"}[d["nearer_similar"]], _verdict(g["finding3_shares"])])
-    L += _table(["size", "seed", *[f"share < {sp['low_speed']:g} m/s, {lab[c]}" for c in cases],
+    L += markdown_table(["size", "seed", *[f"share < {sp['low_speed']:g} m/s, {lab[c]}" for c in cases],
                  f"{ref} > {b3}", f"nearer {sim3}", "low-speed comparison"], rows)
-    L += _intervals_table(metrics, [f"share_ratio {ref}/{b3}", f"log_distance_difference {ref}: {sim3} - {b3}"],
+    L += _intervals_table(metrics, [share_ratio_key(ref, b3), log_distance_key(ref, sim3, b3)],
                           "finding3_shares")
     rows = [[g["size"], g["seed"], *[("bimodal" if g["bimodal_1d"].get(c) else "unimodal")
                                      if g["bimodal_1d"].get(c) is not None else "n/a" for c in cases]] for g in groups]
     L += ["Secondary, not a verdict: the old 1D test (two maxima of e_paper over log v, whole run, sphere "
           "contacts, single-bin maxima); kept for comparison with earlier reports.", ""]
-    L += _table(["size", "seed", *[lab[c] for c in cases]], rows)
+    L += markdown_table(["size", "seed", *[lab[c] for c in cases]], rows)
 
     # ---- start-up and diagnostics
     w0, w1 = sp["fig5_window"]
@@ -215,10 +190,10 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
           "share = the part of the run's contact dissipation (friction + viscous + plastic) spent before the window.", ""]
     rows = []
     for _, r in runs.sort_values(["size", "seed", "case"]).iterrows():
-        rows.append([r["size"], r["seed"], r["case"], _fmt(r.get("startup_lid_drop", float("nan")) * 1e3, 3),
-                     _fmt(r.get("startup_ke_peak")), _fmt(r.get("startup_ke_peak_displacement", float("nan")) * 1e3, 3),
-                     _fmt(r.get("diag_startup_share"), 3)])
-    L += _table(["size", "seed", "case", "lid drop [mm]", "KE peak [J]", "at [mm]", "start-up share"], rows)
+        rows.append([r["size"], r["seed"], r["case"], number(r.get("startup_lid_drop", float("nan")) * 1e3, 3),
+                     number(r.get("startup_ke_peak")), number(r.get("startup_ke_peak_displacement", float("nan")) * 1e3, 3),
+                     number(r.get("diag_startup_share"), 3)])
+    L += markdown_table(["size", "seed", "case", "lid drop [mm]", "KE peak [J]", "at [mm]", "start-up share"], rows)
     fast = config["analysis"].get("diagnostics", {}).get("fast_speed", 0.1)
     L += ["## Why the fast energy is where it is", "",
           f"Share of the paper measure at v ≥ {fast:g} m/s (judged window and whole run); viscous share of the "
@@ -228,12 +203,12 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
     rows = []
     for _, r in runs.sort_values(["size", "seed", "case"]).iterrows():
         bs = r.get("diag_bump_spacing", float("nan"))
-        rows.append([r["size"], r["seed"], r["case"], _fmt(r.get("f3_share_fast"), 3), _fmt(r.get("f3_whole_share_fast"), 3),
-                     _fmt(r.get("diag_viscous_share_window"), 3),
-                     f"{_fmt(r.get('diag_spectrum_peak'), 3)} ± {_fmt(0.5 * r.get('diag_spectrum_resolution', float('nan')), 2)}",
-                     f"{_fmt(1 / bs if bs == bs and bs else float('nan'), 3)} ({_fmt(bs * 1e3, 3)} mm)",
-                     _fmt(r.get("diag_bump_band_share"), 3)])
-    L += _table(["size", "seed", "case", f"share ≥ {fast:g} m/s (window)", "(whole run)", "viscous share",
+        rows.append([r["size"], r["seed"], r["case"], number(r.get("f3_share_fast"), 3), number(r.get("f3_whole_share_fast"), 3),
+                     number(r.get("diag_viscous_share_window"), 3),
+                     f"{number(r.get('diag_spectrum_peak'), 3)} ± {number(0.5 * r.get('diag_spectrum_resolution', float('nan')), 2)}",
+                     f"{number(1 / bs if bs == bs and bs else float('nan'), 3)} ({number(bs * 1e3, 3)} mm)",
+                     number(r.get("diag_bump_band_share"), 3)])
+    L += markdown_table(["size", "seed", "case", f"share ≥ {fast:g} m/s (window)", "(whole run)", "viscous share",
                  "force spectrum peak [1/m]", "bump wavenumber [1/m]", "variance in bump band"], rows)
 
     L += memory_section(groups, runs, config, sp["reference"], lab)
@@ -246,10 +221,10 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
     for _, r in runs.sort_values(["size", "seed", "case"]).iterrows():
         cf = r.get("budget_closure_fraction")
         ok = (not pd.isna(cf)) and abs(cf) <= tol
-        L.append(f"- {r['size']} seed {r['seed']} {r['case']}: work in {_fmt(r.get('budget_work_in'))} J, "
-                 f"Δstored {_fmt(r.get('budget_delta_stored'))} J, dissipated {_fmt(r.get('budget_dissipated'))} J, "
-                 f"closure {_fmt(cf * 100 if not pd.isna(cf) else cf)} % ({'closed' if ok else 'NOT closed'}); "
-                 f"histogram vs totals (friction) {_fmt(r.get('hist_vs_totals_rel_diff'))}")
+        L.append(f"- {r['size']} seed {r['seed']} {r['case']}: work in {number(r.get('budget_work_in'))} J, "
+                 f"Δstored {number(r.get('budget_delta_stored'))} J, dissipated {number(r.get('budget_dissipated'))} J, "
+                 f"closure {number(cf * 100 if not pd.isna(cf) else cf)} % ({'closed' if ok else 'NOT closed'}); "
+                 f"histogram vs totals (friction) {number(r.get('hist_vs_totals_rel_diff'))}")
     L.append("")
 
     # ---- differences
@@ -280,11 +255,6 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
     return "\n".join(L)
 
 
-# ----------------------------------------------------------------------------- HTML
-HTML_STYLE = ("body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
-              "td,th{border:1px solid #999;padding:3px 6px;font-size:90%}img{max-width:100%}")
-
-
 def memory_section(groups: list, runs: pd.DataFrame, config: dict, ref: str, lab: dict) -> list[str]:
     """Rate-and-state cases (law rate_state: friction with memory) against the memory-free reference
     law, on the paper's three measures, per size x seed; empty if no such case ran."""
@@ -305,25 +275,16 @@ def memory_section(groups: list, runs: pd.DataFrame, config: dict, ref: str, lab
     for c in rs_cases:
         for g in groups:
             fr, fc = g["mean_shear_force"].get(ref), g["mean_shear_force"].get(c)
-            ratio = fc / fr if (fr and fc is not None) else None
+            ratio = force_ratio(g["mean_shear_force"], c, ref)
             mod = {k: (g["two_clouds"].get(k) or "n/a") for k in (ref, c)}
-            rows.append([g["size"], g["seed"], c, _fmt(fr), _fmt(fc), _fmt(ratio),
-                         _fmt(g["sawtooth_index"].get(ref)), _fmt(g["sawtooth_index"].get(c)),
+            rows.append([g["size"], g["seed"], c, number(fr), number(fc), number(ratio),
+                         number(g["sawtooth_index"].get(ref)), number(g["sawtooth_index"].get(c)),
                          f"{mod[ref]} / {mod[c]}",
-                         f"{_fmt(peak.get((g['size'], int(g['seed']), ref)), 3)} / {_fmt(peak.get((g['size'], int(g['seed']), c)), 3)}"])
+                         f"{number(peak.get((g['size'], int(g['seed']), ref)), 3)} / {number(peak.get((g['size'], int(g['seed']), c)), 3)}"])
     unit = groups[0].get("force_unit", "N") if groups else "N"
-    L += _table(["size", "seed", "case", f"F̄ {ref} [{unit}]", f"F̄ case [{unit}]", f"case/{ref}",
+    L += markdown_table(["size", "seed", "case", f"F̄ {ref} [{unit}]", f"F̄ case [{unit}]", f"case/{ref}",
                  f"sawtooth {ref}", "sawtooth case", f"two clouds {ref} / case", f"peak log v {ref} / case"], rows)
     return L
-
-
-def markdown_to_html(md: str, title: str = "iceshear report") -> str:
-    """The report as a standalone HTML page (Python-Markdown with its tables extension)."""
-    import markdown
-
-    body = markdown.markdown(md, extensions=["tables", "sane_lists"], output_format="html")
-    return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{HTML_STYLE}</style></head><body>\n{body}\n</body></html>\n")
 
 
 def write_report(metrics: dict, runs: pd.DataFrame, config: dict, figures: dict[str, str],

@@ -4,9 +4,9 @@
   ``segment`` m, half overlapping, linear trend removed per segment), in cycles per metre of shear,
   to compare with the clump **bump wavenumber** 1 / (sphere spacing along a block's long side):
   5.6 mm (small) and 11.1 mm (large) with today's templates, from the template geometry
-  (:func:`bump_spacing`, the template geometry of :mod:`analysis.templates`).
+  (:func:`bump_spacing`, the template geometry of :mod:`analysis.setup.geometry`).
 * **Energy shares**: the viscous share of the dissipation, the start-up share (dissipated before the
-  window start), and the share of the paper measure at v >= fast_speed (:func:`analysis.fig5.energy_share_above`).
+  window start), and the share of the paper measure at v >= fast_speed (:func:`analysis.measures.two_clouds.energy_share_above`).
 * **Start-up**: the lid's drop and the kinetic-energy peak (the collapse when the friction switches
   from mu_pack to the case's value).
 """
@@ -17,14 +17,15 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .templates import block_props
+from ..setup.geometry import block_props
+from .resample import uniform_resample
 
 
 # ----------------------------------------------------------------------------- geometry
 def bump_spacing(width: float, height: float, resolution: int, ratio: float, layout: str = "grid",
                  corner_radius: float = 0.0, block_model: str = "clump") -> float:
     """Sphere spacing [m] along a block's long side: the period of the bumps one clump face presents
-    to another sliding along it (analysis.templates.block_props, either layout; small 2 x 3 cm grid:
+    to another sliding along it (analysis.setup.geometry.block_props, either layout; small 2 x 3 cm grid:
     5.56 mm, large: 11.1 mm). NaN for a flat-faced block (block_model superquadric) or one sphere row."""
     if block_model != "clump":
         return float("nan")
@@ -34,29 +35,12 @@ def bump_spacing(width: float, height: float, resolution: int, ratio: float, lay
 
 
 # ----------------------------------------------------------------------------- spectrum
-def uniform_resample(x: ArrayLike, y: ArrayLike, start: float, end: float) -> tuple[np.ndarray, np.ndarray]:
-    """y(x) on a uniform grid over [start, end] at the median spacing of x (linear interpolation)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    ok = np.isfinite(x) & np.isfinite(y)
-    x, y = x[ok], y[ok]
-    order = np.argsort(x)
-    x, y = x[order], y[order]
-    sel = (x >= start) & (x <= end)
-    if sel.sum() < 4:
-        raise ValueError(f"fewer than 4 samples in [{start}, {end}]")
-    step = float(np.median(np.diff(x[sel])))
-    if not step > 0:
-        raise ValueError("displacement does not advance")
-    g = np.arange(start, end + 0.5 * step, step)
-    g = g[g <= end + 1e-12]
-    return g, np.interp(g, x, y)
-
-
 def welch_spectrum(displacement: ArrayLike, force: ArrayLike, start: float, end: float,
                    segment: float) -> tuple[np.ndarray, np.ndarray]:
     """(wavenumber [cycles/m], power spectral density [N² m]) of F(d) over [start, end] m. Segments
     of ``segment`` m (the window length if shorter), Hann-windowed, 50 % overlap, linear trend
-    removed; one-sided and normalised so that sum(psd) * dk = the variance of the detrended signal."""
+    removed (on the grid of :func:`analysis.measures.resample.uniform_resample`); one-sided and normalised
+    so that sum(psd) * dk = the variance of the detrended signal."""
     d, f = uniform_resample(displacement, force, start, end)
     step = d[1] - d[0]
     nseg = int(min(max(8, round(segment / step)), d.size))

@@ -13,7 +13,7 @@ from typing import Mapping, Sequence
 
 import pandas as pd
 
-# the columns of tables/runs.csv compared across variants (analysis/tables.py writes them)
+# the columns of tables/runs.csv compared across variants (analysis/tables/aggregate.py writes them)
 COLUMNS = {
     "f3_share_fast": "fast share (window)",
     "f3_whole_share_fast": "fast share (whole run)",

@@ -1,12 +1,13 @@
 """Scaling report (issue 16, docs/scaling.md): findings 1-3, the low-speed energy share, tau/sigma_n and
 the cost of every scaling configuration that ran (config/scaling/*.yaml), against scale.
 
-    .venv/bin/python -m analysis.scaling_report            # -> results/scaling/report/scaling.{md,html}, fig_*.png
+    .venv/bin/python -m analysis.studies.scaling_report            # -> results/scaling/report/scaling.{md,html}, fig_*.png
 
 Each configuration's output root holds the campaign's own tables (tables/runs.csv, pack/, shear/,
 benchmarks/); the findings and their bootstrap intervals over seeds are computed by the main report's
-functions (analysis.tables.findings, analysis/stats.py) on that table, so the numbers are the ones the
-configuration's own report shows. Compute functions return tables; figure functions only draw them.
+functions (analysis.tables.findings, analysis/measures/stats.py) on that table, so the numbers are the ones
+the configuration's own report shows. Compute functions return tables; the figures
+(:mod:`analysis.studies.scaling_figures`) only draw them.
 """
 from __future__ import annotations
 
@@ -20,14 +21,16 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .config import case_style, findings_spec, merge_configs, size_dt
-from .io import write_text
+from ..readers.io import write_text
+from ..report.markdown import finite_number, markdown_table, markdown_to_html
+from ..setup.config import case_style, merge_configs, size_dt
+from ..setup.specs import findings_spec
+from ..tables.findings import findings, force_ratio_key, log_distance_key, sawtooth_ratio, sawtooth_ratio_key
 from .scaling import run_cost
+from .scaling_figures import SERIES_LABELS, draw_figures
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 LOOP_RE = re.compile(r"^Loop time of (\S+) on \d+ procs for (\d+) steps")
-SERIES_LABELS = {"reference": "paper scale", "block": "bigger blocks, 0.02 m/s",
-                 "block_speed": "bigger blocks, speed x size", "box": "more blocks (bigger box)"}
 
 
 # ----------------------------------------------------------------------------- reading
@@ -105,8 +108,6 @@ def _iv(metrics: dict, key: str) -> dict:
 def scale_point(name: str, config: dict, runs: pd.DataFrame) -> dict:
     """One configuration's numbers: its factors, findings 1-3 per seed and with intervals (the main report's
     functions), low-speed shares, tau/sigma mean and spread over seeds per case, and cost."""
-    from .tables import findings
-
     sp = findings_spec(config)
     sc = config.get("scaling") or {}
     size = config["sizes"][0]
@@ -129,12 +130,12 @@ def scale_point(name: str, config: dict, runs: pd.DataFrame) -> dict:
                        "finding3": g["finding3"], "finding3_shares": g["finding3_shares"],
                        "two_clouds": g["two_clouds"]} for g in f["groups"]]
     for c in sp["compared"]:
-        pt["metrics"][f"force_ratio {ref}/{c}"] = _iv(m, f"force_ratio {ref}/{c}")
-    pt["metrics"][f"sawtooth_ratio {ref}/{sp['baseline2']}"] = _iv(m, f"sawtooth_ratio {ref}/{sp['baseline2']}")
+        pt["metrics"][force_ratio_key(ref, c)] = _iv(m, force_ratio_key(ref, c))
+    pt["metrics"][sawtooth_ratio_key(ref, sp["baseline2"])] = _iv(m, sawtooth_ratio_key(ref, sp["baseline2"]))
     for k in ("lobe_ratio", "saddle_ratio", "separation", "share_below_low_speed"):
         for c in (ref, b3, sim3):
             pt["metrics"][f"{k} {c}"] = _iv(m, f"{k} {c}")
-    pt["metrics"][f"log_distance_difference {ref}: {sim3} - {b3}"] = _iv(m, f"log_distance_difference {ref}: {sim3} - {b3}")
+    pt["metrics"][log_distance_key(ref, sim3, b3)] = _iv(m, log_distance_key(ref, sim3, b3))
     _fill_points(pt["metrics"], f["groups"], sp)
     for c, g in runs.groupby("case"):
         for col in ("tau_over_sigma_n", "tau_over_sigma_plane", "mean_shear_force_per_m"):
@@ -166,9 +167,8 @@ def _fill_points(metrics: dict, groups: list[dict], sp: dict) -> None:
             metrics[key] = {"point": per_seed(get), "lo": float("nan"), "hi": float("nan"), "n_seeds": 0}
 
     for c in sp["compared"]:
-        fill(f"force_ratio {ref}/{c}", lambda g, c=c: g["ratios"].get(f"{ref}/{c}", float("nan")))
-    fill(f"sawtooth_ratio {ref}/{b2}",
-         lambda g: g["sawtooth_index"].get(ref, float("nan")) / g["sawtooth_index"].get(b2, float("nan")))
+        fill(force_ratio_key(ref, c), lambda g, c=c: g["ratios"].get(f"{ref}/{c}", float("nan")))
+    fill(sawtooth_ratio_key(ref, b2), lambda g: sawtooth_ratio(g["sawtooth_index"], ref, b2))
     for c in (ref, sp["baseline3"], sp["similar3"]):
         fill(f"share_below_low_speed {c}", lambda g, c=c: g["share_below_low_speed"].get(c, float("nan")))
 
@@ -183,14 +183,14 @@ def _RUNS_COLUMNS(runs: pd.DataFrame) -> list[str]:
 def _magnitude_like(pt: dict, sp: dict) -> str:
     """Which constant case the reference's mean force is nearest to, as a ratio (|log10| of the ratio)."""
     ref = sp["reference"]
-    r = {c: pt["metrics"][f"force_ratio {ref}/{c}"]["point"] for c in sp["compared"]}
+    r = {c: pt["metrics"][force_ratio_key(ref, c)]["point"] for c in sp["compared"]}
     r = {c: v for c, v in r.items() if np.isfinite(v) and v > 0}
     return min(r, key=lambda c: abs(math.log10(r[c]))) if r else ""
 
 
 def _nature_like(pt: dict, sp: dict) -> str:
     """Which of baseline / similar the reference's low-speed share is nearer to (the paper's reading)."""
-    d = pt["metrics"][f"log_distance_difference {sp['reference']}: {sp['similar3']} - {sp['baseline3']}"]["point"]
+    d = pt["metrics"][log_distance_key(sp["reference"], sp["similar3"], sp["baseline3"])]["point"]
     if not np.isfinite(d):
         return ""
     return sp["similar3"] if d < 0 else sp["baseline3"]
@@ -228,89 +228,16 @@ def scaling_table(points: list[dict]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-# ----------------------------------------------------------------------------- figures (draw only)
-def _series_xy(table: pd.DataFrame, metric: str, axis: str) -> dict[str, pd.DataFrame]:
-    """series -> rows of ``metric`` sorted by the x of ``axis`` (block_height or blocks); the paper-scale
-    point joins every series."""
-    t = table[table["metric"] == metric]
-    ref = t[t["series"] == "reference"]
-    keep = ("block", "block_speed") if axis == "block_height" else ("box",)
-    return {s: pd.concat([ref, t[t["series"] == s]]).sort_values(axis) for s in keep if (t["series"] == s).any()}
-
-
-SERIES_STYLE = {"block": "-", "block_speed": "--", "box": ":"}
-
-
-def plot_metric(ax, table: pd.DataFrame, metrics: list[tuple[str, str, dict]], axis: str, ylabel: str,
-                ref_lines: list[tuple[float, str]] = (), spread: str = "interval") -> None:
-    """Each (metric, label, style) against ``axis``: point with its interval (lo-hi) or +-std."""
-    for metric, label, st in metrics:
-        for s, d in _series_xy(table, metric, axis).items():
-            if d.empty:
-                continue
-            y = d["point"].to_numpy(float)
-            if spread == "std":
-                err = np.nan_to_num(d["std"].to_numpy(float))
-                yerr = np.vstack([err, err])
-            else:
-                yerr = np.vstack([y - d["lo"].to_numpy(float), d["hi"].to_numpy(float) - y])
-                yerr = np.nan_to_num(np.clip(yerr, 0, None))
-            ax.errorbar(d[axis], y, yerr=yerr, ls=SERIES_STYLE.get(s, "-"), color=st.get("color"),
-                        marker=st.get("marker", "o"), capsize=3,
-                        label=f"{label} ({SERIES_LABELS[s]})")
-    for y, lab in ref_lines:
-        ax.axhline(y, color="grey", lw=0.8, ls="-.")
-        ax.annotate(lab, (1.0, y), xycoords=("axes fraction", "data"), ha="right", va="bottom", fontsize=7, color="grey")
-    ax.set_xscale("log")
-    ax.set_xlabel("block long side [m]" if axis == "block_height" else "blocks in the box")
-    ax.set_ylabel(ylabel)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=6)
-
-
-def figure(table: pd.DataFrame, metrics, ylabel: str, path: Path, title: str, ref_lines=(), spread="interval",
-           logy: bool = False) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-    for ax, axis in zip(axes, ("block_height", "blocks")):
-        plot_metric(ax, table, metrics, axis, ylabel, ref_lines, spread)
-        if logy:
-            ax.set_yscale("log")
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-
-
 # ----------------------------------------------------------------------------- markdown
-def _f(x, p=3) -> str:
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return str(x)
-    if not math.isfinite(x):
-        return "n/a"
-    return f"{x:.{p}e}" if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5) else f"{x:.{p}g}"
-
-
 def _cell(v: dict | None) -> str:
     if not v:
         return "n/a"
-    s = _f(v["point"])
+    s = finite_number(v["point"])
     if "std" in v:
-        return s + (f" ± {_f(v['std'], 2)}" if np.isfinite(v.get("std", float("nan"))) else "")
+        return s + (f" ± {finite_number(v['std'], 2)}" if np.isfinite(v.get("std", float("nan"))) else "")
     if np.isfinite(v.get("lo", float("nan"))):
-        s += f" [{_f(v['lo'])}, {_f(v['hi'])}]"
+        s += f" [{finite_number(v['lo'])}, {finite_number(v['hi'])}]"
     return s
-
-
-def _table(header, rows) -> list[str]:
-    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
-        ["| " + " | ".join(str(c) for c in r) + " |" for r in rows] + [""]
 
 
 def build_markdown(points: list[dict], config: dict, figures: dict[str, str], plan: dict) -> str:
@@ -320,58 +247,58 @@ def build_markdown(points: list[dict], config: dict, figures: dict[str, str], pl
     ran = [p for p in points if p["ran"]]
     out = ["# Scaling of the findings with the number of blocks and with block size", "",
            "Issue 16; scale rules, loading rule and time step: [docs/scaling.md](../../../docs/scaling.md). "
-           "Intervals are 95 % paired bootstrap intervals over seeds (analysis/stats.py, as in the main report); "
+           "Intervals are 95 % paired bootstrap intervals over seeds (analysis/measures/stats.py, as in the main report); "
            "τ/σ is mean ± standard deviation over seeds. Configurations that have not run are listed as such.", ""]
     out += ["## Scales", ""]
-    out += _table(["config", "series", "block long side [m]", "blocks", "σn [Pa]", "shear speed [m/s]", "dt [s]",
+    out += markdown_table(["config", "series", "block long side [m]", "blocks", "σn [Pa]", "shear speed [m/s]", "dt [s]",
                    "shear steps (estimate)", "seeds run"],
-                  [[p["name"], SERIES_LABELS.get(p["series"], p["series"]), _f(p["block_height"]),
-                    _f(p.get("cost", {}).get("blocks", p["blocks_estimate"])), _f(p["sigma_n"]), _f(p["shear_velocity"]),
-                    _f(p["dt"]), _f(p["steps_estimate"]), ", ".join(map(str, p["seeds"])) or "not run"] for p in points])
+                  [[p["name"], SERIES_LABELS.get(p["series"], p["series"]), finite_number(p["block_height"]),
+                    finite_number(p.get("cost", {}).get("blocks", p["blocks_estimate"])), finite_number(p["sigma_n"]), finite_number(p["shear_velocity"]),
+                    finite_number(p["dt"]), finite_number(p["steps_estimate"]), ", ".join(map(str, p["seeds"])) or "not run"] for p in points])
     if not ran:
         return "\n".join(out + ["No scaling configuration has run yet.", ""])
     out += ["## Findings per scale (verdicts on the intervals over seeds)", ""]
-    out += _table(["config", "finding 1", "finding 2", "finding 3 (two clouds)", "finding 3 (low-speed share)",
+    out += markdown_table(["config", "finding 1", "finding 2", "finding 3 (two clouds)", "finding 3 (low-speed share)",
                    f"magnitude nearest", "low-speed share nearer"],
                   [[p["name"], *(p["verdicts"].get(k, "n/a") for k in ("finding1", "finding2", "finding3", "finding3_shares")),
                     lab(p["magnitude_like"]) if p["magnitude_like"] else "n/a",
                     lab(p["nature_like"]) if p["nature_like"] else "n/a"] for p in ran])
     out += ["Per seed (holds / does not hold / n.t. = not tested):", ""]
     yn = lambda v: {True: "holds", False: "no", None: "n.t."}.get(v, str(v))  # noqa: E731
-    out += _table(["config", "seed", "finding 1", "finding 2", "finding 3", "finding 3 shares",
+    out += markdown_table(["config", "seed", "finding 1", "finding 2", "finding 3", "finding 3 shares",
                    f"two clouds {lab(ref)} / {lab(b3)} / {lab(sim3)}"],
                   [[p["name"], g["seed"], yn(g["finding1"]), yn(g["finding2"]), yn(g["finding3"]), yn(g["finding3_shares"]),
                     " / ".join(str(g["two_clouds"].get(c)) for c in (ref, b3, sim3))] for p in ran for g in p["per_seed"]])
     sections = [
-        ("Finding 1: mean shear force ratios", [f"force_ratio {ref}/{c}" for c in sp["compared"]], "fig_force_ratio"),
-        ("Finding 2: sawtooth index ratio", [f"sawtooth_ratio {ref}/{b2}"], "fig_sawtooth"),
+        ("Finding 1: mean shear force ratios", [force_ratio_key(ref, c) for c in sp["compared"]], "fig_force_ratio"),
+        ("Finding 2: sawtooth index ratio", [sawtooth_ratio_key(ref, b2)], "fig_sawtooth"),
         ("Finding 3: the two-cloud metrics", [f"{k} {c}" for k in ("lobe_ratio", "saddle_ratio", "separation")
                                               for c in (ref, b3, sim3)], "fig_two_clouds"),
         (f"Energy share below {sp['low_speed']:g} m/s (paper measure, steady window)",
          [f"share_below_low_speed {c}" for c in (ref, b3, sim3)]
-         + [f"log_distance_difference {ref}: {sim3} - {b3}"], "fig_low_speed"),
+         + [log_distance_key(ref, sim3, b3)], "fig_low_speed"),
         ("Mean shear strength τ/σn (lid) and τ/σ at the shear plane (lid + weight of the upper half), over seeds",
          [f"{k} {c}" for k in ("tau_over_sigma_n", "tau_over_sigma_plane") for c in config["cases"]], "fig_tau"),
     ]
     for title, keys, fig in sections:
         out += [f"## {title}", ""]
-        out += _table(["metric", *[p["name"] for p in ran]], [[k, *[_cell(p["metrics"].get(k)) for p in ran]] for k in keys])
+        out += markdown_table(["metric", *[p["name"] for p in ran]], [[k, *[_cell(p["metrics"].get(k)) for p in ran]] for k in keys])
         if fig in figures:
             out += [f"![{title}]({figures[fig]})", ""]
     out += ["## Cost (measured: Snakemake's benchmark files, steps from the LIGGGHTS logs)", ""]
-    out += _table(["config", "blocks", "steps per shear (incl. re-consolidation)", "wall s per shear (mean / max)",
+    out += markdown_table(["config", "blocks", "steps per shear (incl. re-consolidation)", "wall s per shear (mean / max)",
                    "CPU s per shear", "block-steps per wall s (median)", "block-steps per CPU s"],
-                  [[p["name"], _f(p["cost"]["blocks"]), _f(p["cost"]["steps_mean"]),
-                    f"{_f(p['cost']['wall_s_mean'])} / {_f(p['cost']['wall_s_max'])}", _f(p["cost"]["cpu_s_mean"]),
-                    _f(p["cost"]["block_steps_per_s"]), _f(p["cost"]["block_steps_per_cpu_s"])] for p in ran])
+                  [[p["name"], finite_number(p["cost"]["blocks"]), finite_number(p["cost"]["steps_mean"]),
+                    f"{finite_number(p['cost']['wall_s_mean'])} / {finite_number(p['cost']['wall_s_max'])}", finite_number(p["cost"]["cpu_s_mean"]),
+                    finite_number(p["cost"]["block_steps_per_s"]), finite_number(p["cost"]["block_steps_per_cpu_s"])] for p in ran])
     if "fig_cost" in figures:
         out += [f"![cost]({figures['fig_cost']})", ""]
     if plan:
         out += [f"## Planned: {plan['target']} (through SLURM, docs/scaling.md)", "",
-                f"{_f(plan['blocks'])} blocks x {_f(plan['steps'])} steps per shear (the shear's estimate x the measured "
+                f"{finite_number(plan['blocks'])} blocks x {finite_number(plan['steps'])} steps per shear (the shear's estimate x the measured "
                 f"re-consolidation overhead of {plan['rate_from']}) at {plan['rate_from']}'s measured "
-                f"{_f(plan['block_steps_per_s'])} block-steps per wall s ({_f(plan['block_steps_per_cpu_s'])} per CPU s): "
-                f"**{_f(plan['run_s'] / 3600)} h per shear run on this loaded machine, {_f(plan['run_cpu_s'] / 3600)} h "
+                f"{finite_number(plan['block_steps_per_s'])} block-steps per wall s ({finite_number(plan['block_steps_per_cpu_s'])} per CPU s): "
+                f"**{finite_number(plan['run_s'] / 3600)} h per shear run on this loaded machine, {finite_number(plan['run_cpu_s'] / 3600)} h "
                 f"of CPU**; {plan['runs'] or 'n'} shear runs; in parallel on a cluster (one core each) the wall time is one run's.", ""]
     out += ["## What scales and what does not", ""]
     out += closing_notes(ran, sp, lab)
@@ -391,11 +318,11 @@ def closing_notes(ran: list[dict], sp: dict, lab) -> list[str]:
     for s, ps in by_series.items():
         ps = base + sorted(ps, key=lambda p: (p["block_factor"] * p["box_factor"]))
         names = " → ".join(p["name"] for p in ps)
-        line = lambda k: " → ".join(_f(p["metrics"].get(k, {}).get("point")) for p in ps)  # noqa: E731
+        line = lambda k: " → ".join(finite_number(p["metrics"].get(k, {}).get("point")) for p in ps)  # noqa: E731
         out += [f"**{SERIES_LABELS[s]}** ({names}):", "",
-                f"- force {lab(ref)}/{lab(comp)}: {line(f'force_ratio {ref}/{comp}')}; "
-                + "; ".join(f"{lab(ref)}/{lab(c)}: {line(f'force_ratio {ref}/{c}')}" for c in sp["well_below"]),
-                f"- sawtooth ratio {lab(ref)}/{lab(b2)}: {line(f'sawtooth_ratio {ref}/{b2}')}",
+                f"- force {lab(ref)}/{lab(comp)}: {line(force_ratio_key(ref, comp))}; "
+                + "; ".join(f"{lab(ref)}/{lab(c)}: {line(force_ratio_key(ref, c))}" for c in sp["well_below"]),
+                f"- sawtooth ratio {lab(ref)}/{lab(b2)}: {line(sawtooth_ratio_key(ref, b2))}",
                 f"- two clouds, lobe ratio {lab(ref)}: {line(f'lobe_ratio {ref}')}; saddle ratio {lab(ref)}: "
                 f"{line(f'saddle_ratio {ref}')}",
                 f"- share below {sp['low_speed']:g} m/s, {lab(ref)} / {lab(b3)} / {lab(sim3)}: "
@@ -414,8 +341,6 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="scaling report over config/scaling/*.yaml (docs/scaling.md)")
     ap.add_argument("--out", default="results/scaling/report", help="output folder (default %(default)s)")
     a = ap.parse_args(argv)
-    from .report import markdown_to_html
-
     cfgs = scaling_configs()
     points = []
     for name, cfg in cfgs.items():
@@ -428,38 +353,7 @@ def main(argv: list[str] | None = None) -> int:
     table = scaling_table(points)
     table.to_csv(out / "scaling.csv", index=False)
     any_cfg = next(iter(cfgs.values()))
-    sp = findings_spec(any_cfg)
-    ref, b2, b3, sim3 = sp["reference"], sp["baseline2"], sp["baseline3"], sp["similar3"]
-    st = lambda c, **kw: {**case_style(any_cfg, c), **kw}  # noqa: E731
-    figs = {}
-    if not table.empty:
-        tol, wb = sp["comparable_tolerance"], sp["well_below_ratio"]
-        specs = {
-            "fig_force_ratio": ([(f"force_ratio {ref}/{c}", f"{ref}/{c}", st(c)) for c in sp["compared"]],
-                                "mean shear force ratio", "Finding 1: force ratios (95 % intervals over seeds)",
-                                [(1 - tol, f"1 - {tol:g}"), (1 + tol, f"1 + {tol:g}"), (wb, f"well below: {wb:g}")], "interval", False),
-            "fig_sawtooth": ([(f"sawtooth_ratio {ref}/{b2}", f"{ref}/{b2}", st(ref))], "sawtooth index ratio",
-                             "Finding 2: sawtooth index ratio", [(1.0, "1")], "interval", False),
-            "fig_two_clouds": ([(f"lobe_ratio {c}", f"lobe {c}", st(c)) for c in (ref, b3, sim3)]
-                               + [(f"saddle_ratio {c}", f"saddle {c}", st(c, marker="x")) for c in (ref, b3, sim3)],
-                               "ratio", "Finding 3: lobe ratio (lobe >= 0.01) and saddle ratio (<= 0.8)",
-                               [(0.01, "min lobe"), (0.8, "max saddle")], "interval", True),
-            "fig_low_speed": ([(f"share_below_low_speed {c}", c, st(c)) for c in (ref, b3, sim3)],
-                              f"energy share below {sp['low_speed']:g} m/s", "Low-speed energy share", [], "interval", True),
-            "fig_tau": ([(f"tau_over_sigma_n {c}", c, st(c)) for c in any_cfg["cases"]], "τ/σn (lid)",
-                        "Mean shear strength τ/σn (mean ± std over seeds)", [], "std", False),
-        }
-        for key, (metrics, ylabel, title, lines, spread, logy) in specs.items():
-            figure(table, metrics, ylabel, out / f"{key}.png", title, lines, spread, logy)
-            figs[key] = f"{key}.png"
-        cost = pd.DataFrame([{"name": p["name"], "series": p["series"], "metric": "block_steps_per_s",
-                              "point": p["cost"]["block_steps_per_s"], "lo": float("nan"), "hi": float("nan"),
-                              "blocks": p["cost"]["blocks"], "block_height": p["block_height"]}
-                             for p in points if p.get("cost")])
-        if not cost.empty:
-            figure(cost, [("block_steps_per_s", "block-steps per wall s", {"color": "black"})], "block-steps / s",
-                   out / "fig_cost.png", "Cost: measured block-steps per wall second (median over runs)")
-            figs["fig_cost"] = "fig_cost.png"
+    figs = draw_figures(table, points, any_cfg, out)
     plan = box_plan(points)
     md = build_markdown(points, any_cfg, figs, plan)
     write_text(md, out / "scaling.md")

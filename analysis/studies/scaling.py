@@ -16,8 +16,8 @@ ramp, dumps, checkpoints, progress, histogram writes) grows by T, so each happen
 displacement. The packing and the re-consolidation before the shear do not depend on the shear speed:
 their times (settle_time, reconsolidation min/max) grow with the lengths, s_L s_b, which is more than the
 sqrt(s_L s_b) of a fall under gravity, so a bigger pile has at least the paper's time to come to rest.
-The time step is ``dt: auto`` (analysis.config.size_dt); dt_c grows by s_b (m*/k = rho w h / (2 n_sph E)
-grows by s_b^2, analysis.config.stable_dt), so a shear takes T / s_b = s_L / s_v times the paper's steps. The time-series interval stays 1 ms (the schema's
+The time step is ``dt: auto`` (analysis.setup.config.size_dt); dt_c grows by s_b (m*/k = rho w h / (2 n_sph E)
+grows by s_b^2, analysis.setup.config.stable_dt), so a shear takes T / s_b = s_L / s_v times the paper's steps. The time-series interval stays 1 ms (the schema's
 1 kHz floor): more samples per metre at bigger T, never fewer.
 
 The rest criterion (KE per block, deck variable ke_block) keeps the rms speed of a block at rest the
@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import math
 from typing import Any
+
+from ..setup.config import block_geometry, size_dt
 
 LOAD_RULES = ("constant", "lithostatic")
 
@@ -129,8 +131,6 @@ def scaled_config(base: dict, *, block: float = 1.0, box: float = 1.0, speed: fl
 def run_cost(config: dict, size: str) -> dict:
     """Steps of one shear run of a size (ramp/2 + displacement / speed, over dt) and its block count
     estimate (the deck's floor(phi_est L H / block area), phi_est = 0.87): the block-steps a run costs."""
-    from .config import block_geometry, size_dt
-
     ld = config["loading"]
     dt = size_dt(config, size)
     t = float(ld["displacement"]) / float(ld["shear_velocity"]) + 0.5 * float(ld.get("ramp_time", 0.0))

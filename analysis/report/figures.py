@@ -18,10 +18,13 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
-from .config import case_params, case_style, fig4_panels  # noqa: E402
-from .friction import friction_coefficient  # noqa: E402
-from .rate_state import RateState  # noqa: E402
-from .io import atomic_path, first_last_snapshots, write_json  # noqa: E402
+from ..measures.friction import friction_coefficient  # noqa: E402
+from ..measures.rate_state import RateState  # noqa: E402
+from ..measures.two_clouds import energy_map, judge_finding3, smoothed_density  # noqa: E402
+from ..readers.io import atomic_path, first_last_snapshots, write_json  # noqa: E402
+from ..setup.config import case_params, case_style  # noqa: E402
+from ..setup.specs import findings_spec, fig4_panels  # noqa: E402
+from ..tables.per_run import SOURCE_LABELS, judged_selection  # noqa: E402
 
 NOT_RUN = "not run"
 
@@ -153,7 +156,7 @@ def fig2_specimens(config: dict, specimens: list[dict], prefix: str | Path) -> N
 
 # ----------------------------------------------------------------------------- Fig 4
 def fig4_force(force: pd.DataFrame, config: dict, prefix: str | Path, layout=None) -> None:
-    """One panel per (size, seed): ``layout``, by default analysis.config.fig4_panels (the paper's
+    """One panel per (size, seed): ``layout``, by default analysis.setup.specs.fig4_panels (the paper's
     layout from config, then every size x seed of the campaign not in it)."""
     layout = list(layout if layout is not None else fig4_panels(config))
     ncol = 2 if len(layout) <= 4 else 3
@@ -204,8 +207,6 @@ def fig5_panel(rows: pd.DataFrame, measure: str, judgement: dict | None, sigma: 
     """What one Fig. 5 panel shows, from one run's per-metre histogram rows (block-block ``pp``, finite
     bins): the energy grid, the smoothed density (sigma decades) and the judgement of finding 3
     drawn on it. Pure: no drawing."""
-    from .fig5 import energy_map, smoothed_density
-
     ve, fe, z = grid_2d(rows, measure)
     out = {"ve": ve, "fe": fe, "z": z, "judgement": judgement, "smooth": None}
     if sigma:
@@ -299,10 +300,6 @@ def fig5_panels_for(hist: pd.DataFrame, config: dict, measure: str, window: str 
     """One panel per case of the campaign for the Fig. 5 size and seed: the histogram finding 3 is
     judged on (block pairs if present, else sphere contacts; ``window`` 'judged' = the steady window
     if present, or 'whole'), with the judgement of finding 3 when ``judge``."""
-    from .config import findings_spec
-    from .fig5 import energy_map, judge_finding3
-    from .tables import SOURCE_LABELS, judged_selection
-
     sp = findings_spec(config)
     an = config["analysis"]
     size, seed = an["fig5_size"], int(an["fig5_seed"])

@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from .io import write_json
+from ..readers.io import write_json
 
 
 def vars_hash(variables: dict) -> str:
@@ -112,19 +112,19 @@ def run_deck(engine: str, deck: str, rundir: str | Path, variables: dict, marker
 
 # ----------------------------------------------------------------------------- deck variables
 def pack_vars(config: dict, size: str, seed: int, tdir: str) -> dict:
-    """Variables of inputs/pack.in: the rows of analysis/params.py the pipeline gives the packing."""
-    from .params import Ctx, deck_vars
+    """Variables of inputs/pack.in: the rows of analysis/setup/deck_registry.py the pipeline gives the packing."""
+    from .deck_registry import Ctx, deck_vars
 
     return deck_vars("pack", Ctx(config, size, seed, tdir))
 
 
 def shear_vars(config: dict, case: str, size: str, seed: int, tdir: str, pack_dir: str,
                dt: float | None = None) -> dict:
-    """Variables of inputs/shear.in (analysis/params.py); run_dir is added by run_deck.
+    """Variables of inputs/shear.in (analysis/setup/deck_registry.py); run_dir is added by run_deck.
 
     ``dt`` [s]: a time step of the shear alone (re-consolidation and shear; the packing keeps the one it
     was made with, shear.in does not compare them), e.g. the dt-convergence study's factor x the size's
-    step; None = the size's step (:func:`analysis.config.size_dt`), the campaign's."""
-    from .params import Ctx, deck_vars
+    step; None = the size's step (:func:`analysis.setup.config.size_dt`), the campaign's."""
+    from .deck_registry import Ctx, deck_vars
 
     return deck_vars("shear", Ctx(config, size, seed, tdir, case=case, pack_dir=pack_dir, dt_shear=dt))

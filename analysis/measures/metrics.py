@@ -27,7 +27,7 @@ Definitions (also in docs/pipeline.md):
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
-from typing import Mapping, Sequence
+from typing import Mapping
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -63,18 +63,6 @@ def mean_shear_force(displacement: ArrayLike, force: ArrayLike, start: float = 0
     if span <= 0:
         return float(np.mean(f))
     return float(np.trapezoid(f, d) / span)
-
-
-def force_ratios(mean_forces: Mapping[str, float], numerator: str,
-                 denominators: Sequence[str]) -> dict[str, float]:
-    """{'<numerator>/<denominator>': ..., ...}; NaN where a case is missing or its force is 0.
-    (The case names come from config: analysis.config.findings_spec.)"""
-    out = {}
-    num = mean_forces.get(numerator, np.nan)
-    for den in denominators:
-        d = mean_forces.get(den, np.nan)
-        out[f"{numerator}/{den}"] = float(num / d) if (np.isfinite(num) and np.isfinite(d) and d != 0) else float("nan")
-    return out
 
 
 # --------------------------------------------------------------------------- finding 2

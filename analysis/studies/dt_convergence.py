@@ -1,13 +1,13 @@
 """Time-step convergence of the findings (issue 21, 1b): the findings' metrics of the same packings sheared
 at the campaign's dt and at smaller steps, side by side with their seed scatter.
 
-Pure functions over the aggregated runs tables (``runs.csv`` of :func:`analysis.tables.aggregate`), one per
-time-step factor; the metrics are the findings' own columns and statistics (:mod:`analysis.tables`,
-:mod:`analysis.stats`):
+Pure functions over the aggregated runs tables (``runs.csv`` of :func:`analysis.tables.aggregate.aggregate`), one per
+time-step factor; the metrics are the findings' own columns and statistics (:mod:`analysis.tables.findings`,
+:mod:`analysis.measures.stats`):
 
 * per case: mean shear force per metre, sawtooth index, finding 3's lobe ratio, saddle ratio and separation
   (a run without a second cloud counts as lobe 0, saddle 1, separation 0, as in
-  :func:`analysis.tables.finding_intervals`), the low-speed share, the energy-book closure;
+  :func:`analysis.tables.findings.finding_intervals`), the low-speed share, the energy-book closure;
 * the findings' ratios: finding 1's force ratios, finding 2's sawtooth ratio, the low-speed share ratio and
   the log-distance difference (ratios of seed means, as the campaign's intervals).
 
@@ -25,8 +25,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import stats as S
-from .tables import per_seed_samples
+from ..measures import stats as S
+from ..readers.io import write_json, write_text
+from ..report.markdown import markdown_table, markdown_to_html, number
+from ..setup.config import size_dt
+from ..setup.specs import findings_spec
+from ..tables.aggregate import per_seed_samples
+from ..tables.findings import findings, ratio_metrics
 
 # per-case metrics: (group, name, runs.csv column, fill of a missing value or None)
 CASE_METRICS = (
@@ -47,30 +52,22 @@ def factor_label(f: float) -> str:
 
 def study_metrics(spec: dict, cases: list[str]) -> list[dict]:
     """The metrics compared: each a dict(group, name, column, cases, statistic, fill). ``spec`` is
-    :func:`analysis.config.findings_spec`; ratio metrics whose cases are not all in ``cases`` are left out."""
-    ref, b2, b3, sim3 = spec["reference"], spec["baseline2"], spec["baseline3"], spec["similar3"]
+    :func:`analysis.setup.specs.findings_spec`; ratio metrics whose cases are not all in ``cases`` are left out."""
     out = []
     for group, name, col, fill in CASE_METRICS:
         for c in cases:
             out.append({"group": group, "name": f"{name}, {c}", "column": col, "cases": [c],
                         "statistic": S.mean_of(c), "fill": fill})
-    ratios = [("finding 1", f"force ratio {ref}/{c}", "mean_shear_force_per_m", [ref, c], S.ratio_of_means(ref, c))
-              for c in spec["compared"]]
-    ratios.append(("finding 2", f"sawtooth ratio {ref}/{b2}", "sawtooth_index", [ref, b2], S.ratio_of_means(ref, b2)))
-    ratios.append(("low-speed share", f"share ratio {ref}/{b3}", "f3_share_below_low_speed", [ref, b3],
-                   S.ratio_of_means(ref, b3)))
-    ratios.append(("low-speed share", f"log-distance difference {ref}: {sim3} - {b3}", "f3_share_below_low_speed",
-                   [ref, sim3, b3], S.log_distance_difference(ref, sim3, b3)))
-    for group, name, col, cs, stat in ratios:
-        if set(cs) <= set(cases):
-            out.append({"group": group, "name": name, "column": col, "cases": list(dict.fromkeys(cs)),
-                        "statistic": stat, "fill": None})
+    for r in ratio_metrics(spec, "mean_shear_force_per_m"):      # the findings' ratios (analysis.tables.findings)
+        if set(r["cases"]) <= set(cases):
+            out.append({"group": r["group"], "name": r["label"], "column": r["column"],
+                        "cases": list(dict.fromkeys(r["cases"])), "statistic": r["statistic"], "fill": None})
     return out
 
 
 def paired_runs(runs_by_factor: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """One table of the runs of every factor with the case renamed ``<factor>|<case>``, so that
-    :func:`analysis.tables.per_seed_samples` pairs the factors by seed (the same packing)."""
+    :func:`analysis.tables.aggregate.per_seed_samples` pairs the factors by seed (the same packing)."""
     parts = []
     for lab, r in runs_by_factor.items():
         r = r.copy()
@@ -130,10 +127,8 @@ def compare_metric(runs: pd.DataFrame, metric: dict, labels: list[str], bootstra
 
 
 def finding_verdicts(runs: pd.DataFrame, config: dict) -> dict:
-    """The campaign's own findings on one factor's runs (:func:`analysis.tables.findings`): per finding, the
+    """The campaign's own findings on one factor's runs (:func:`analysis.tables.findings.findings`): per finding, the
     verdict on the bootstrap intervals per size and the number of size x seed groups where it holds."""
-    from .tables import findings
-
     m = findings(runs, config)
     out = {}
     for iv in m["intervals"]:
@@ -158,8 +153,6 @@ def benchmark_cost(paths: list[str | Path]) -> pd.DataFrame:
 def study(runs_by_factor: dict[str, pd.DataFrame], factors: list[float], config: dict) -> dict:
     """The whole comparison: per size, every metric at every factor and against the first factor, the
     findings' verdicts per factor, and the tally of verdicts."""
-    from .config import findings_spec, size_dt
-
     sp = findings_spec(config)
     labels = [factor_label(f) for f in factors]
     metrics = study_metrics(sp, list(config["cases"]))
@@ -181,18 +174,12 @@ def study(runs_by_factor: dict[str, pd.DataFrame], factors: list[float], config:
 
 
 # ----------------------------------------------------------------------------- report
-def _fmt(x, p: int = 3) -> str:
-    from .report import _fmt as fmt
-
-    return fmt(x, p)
-
-
-def _level_cell(lv: dict | None) -> str:
+def level_cell(lv: dict | None) -> str:
     if not lv:
         return "n/a"
-    txt = f"{_fmt(lv['point'])} ± {_fmt(lv['scatter'], 2)}"
+    txt = f"{number(lv['point'])} ± {number(lv['scatter'], 2)}"
     if np.isfinite(lv["lo"]):
-        txt += f" [{_fmt(lv['lo'])}, {_fmt(lv['hi'])}]"
+        txt += f" [{number(lv['lo'])}, {number(lv['hi'])}]"
     return txt
 
 
@@ -203,7 +190,7 @@ def _verdict_cell(cmp: dict | None) -> str:
 
 
 def _percent(x) -> str:
-    return f"{_fmt(x * 100, 2)} %" if np.isfinite(x) else "n/a"
+    return f"{number(x * 100, 2)} %" if np.isfinite(x) else "n/a"
 
 
 def _stamp_lines(stamp: dict) -> list[str]:
@@ -213,27 +200,23 @@ def _stamp_lines(stamp: dict) -> list[str]:
 
 def cost_lines(cost: pd.DataFrame, labels: list[str]) -> list[str]:
     """CPU seconds per job from the benchmark files: the packings, and the shears of each factor."""
-    from .report import _table
-
     if cost is None or not len(cost):
         return []
     kinds = [("packing", cost[cost["path"].str.contains("/benchmarks/pack/")])]
     kinds += [(f"shear, dt × {lab}", cost[cost["path"].str.contains(f"/dtx{lab}/benchmarks/shear/", regex=False)])
               for lab in labels]
-    rows = [[k, len(c), _fmt(c["cpu_s"].mean()), f"{_fmt(c['cpu_s'].min())}–{_fmt(c['cpu_s'].max())}",
-             _fmt(c["wall_s"].mean()), _fmt(c["cpu_s"].sum()), _fmt(c["wall_s"].sum())] for k, c in kinds if len(c)]
-    rows.append(["all", len(cost), "", "", "", _fmt(cost["cpu_s"].sum()), _fmt(cost["wall_s"].sum())])
+    rows = [[k, len(c), number(c["cpu_s"].mean()), f"{number(c['cpu_s'].min())}–{number(c['cpu_s'].max())}",
+             number(c["wall_s"].mean()), number(c["cpu_s"].sum()), number(c["wall_s"].sum())] for k, c in kinds if len(c)]
+    rows.append(["all", len(cost), "", "", "", number(cost["cpu_s"].sum()), number(cost["wall_s"].sum())])
     return (["## Cost (Snakemake benchmark files of this run)", "",
              "CPU s = the benchmark's `cpu_time`: Snakemake samples the job's processes every 0.5 s for its "
              "first 15 s, then every 30 s, so the CPU after the last sample is missing — exact for short jobs, a "
              "lower bound for long ones. Wall s = the job's wall time (exact; includes waiting for a core on a "
              "shared machine).", ""]
-            + _table(["job", "n", "CPU s, mean", "CPU s, range", "wall s, mean", "CPU s, total", "wall s, total"], rows))
+            + markdown_table(["job", "n", "CPU s, mean", "CPU s, range", "wall s, mean", "CPU s, total", "wall s, total"], rows))
 
 
 def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame | None = None) -> str:
-    from .report import _table
-
     labels = result["labels"]
     base, others = labels[0], labels[1:]
     bs = result["bootstrap"]
@@ -248,52 +231,49 @@ def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame |
           f"A cell reads mean ± seed scatter [{level * 100:g} % bootstrap interval over seeds]: the mean is the "
           "statistic of all seeds (a ratio metric: the ratio of the seed means), the seed scatter the sample "
           "standard deviation of the statistic of each seed alone, the interval the paired percentile bootstrap "
-          f"({bs['n_resamples']} resamples, analysis/stats.py). Δ = the value at the smaller step − at the "
+          f"({bs['n_resamples']} resamples, analysis/measures/stats.py). Δ = the value at the smaller step − at the "
           "campaign's, with its paired interval (the same seeds and packings). Verdict: **within** the seed "
           "scatter if |Δ| ≤ sqrt((s₁² + s₂²)/2) of the two steps' seed scatters, else **beyond**.", ""]
     for size, r in result["sizes"].items():
         dts = r["dt"]
-        L += [f"## {size} blocks: dt = " + ", ".join(f"{_fmt(dts[lab])} s (× {lab})" for lab in labels), ""]
+        L += [f"## {size} blocks: dt = " + ", ".join(f"{number(dts[lab])} s (× {lab})" for lab in labels), ""]
         for lab in others:
             t = r["tally"][lab]
             n = t["within"] + len(t["beyond"]) + len(t["untestable"])
             L += [f"**Verdict, dt × {lab} against dt × {base}:** {t['within']} of {n} metrics within the seed "
                   "scatter" + (f"; beyond it: {', '.join(t['beyond'])}" if t["beyond"] else "")
                   + (f"; cannot be tested: {', '.join(t['untestable'])}" if t["untestable"] else "") + ".", "",
-                  (f"So at dt = {_fmt(dts[base])} s the findings' metrics of {size} blocks are independent of the time "
+                  (f"So at dt = {number(dts[base])} s the findings' metrics of {size} blocks are independent of the time "
                    f"step to within their seed scatter (dt × {lab} moves none of them by more)." if not t["beyond"] else
-                   f"So at dt = {_fmt(dts[base])} s the metrics above marked **beyond** depend on the time step by more "
+                   f"So at dt = {number(dts[base])} s the metrics above marked **beyond** depend on the time step by more "
                    f"than the seed-to-seed spread: halving it moves them further than another specimen does."), ""]
         groups = list(dict.fromkeys(m["group"] for m in r["metrics"]))
         for grp in groups:
             rows = []
             for m in (m for m in r["metrics"] if m["group"] == grp):
-                row = [m["name"], *[_level_cell(m["levels"].get(lab)) for lab in labels]]
+                row = [m["name"], *[level_cell(m["levels"].get(lab)) for lab in labels]]
                 for lab in others:
                     c = m["comparisons"].get(lab)
-                    row += ([f"{_fmt(c['difference'])} [{_fmt(c['lo'])}, {_fmt(c['hi'])}]",
-                             _percent(c["relative"]), _fmt(c["pooled_scatter"], 2), _verdict_cell(c)]
+                    row += ([f"{number(c['difference'])} [{number(c['lo'])}, {number(c['hi'])}]",
+                             _percent(c["relative"]), number(c["pooled_scatter"], 2), _verdict_cell(c)]
                             if c else ["n/a"] * 4)
                 rows.append(row)
-            head = ["metric", *[f"dt × {lab} ({_fmt(dts[lab])} s)" for lab in labels]]
+            head = ["metric", *[f"dt × {lab} ({number(dts[lab])} s)" for lab in labels]]
             for lab in others:
                 head += [f"Δ (× {lab} − × {base})", "Δ / value", "pooled scatter", "verdict"]
-            L += [f"### {grp}", ""] + _table(head, rows)
-        L += ["### The findings' verdicts at each step (the campaign's machinery: analysis/tables.findings)", ""]
+            L += [f"### {grp}", ""] + markdown_table(head, rows)
+        L += ["### The findings' verdicts at each step (the campaign's machinery: analysis.tables.findings)", ""]
         names = list(dict.fromkeys(k for lab in labels for k in r["findings"].get(lab, {})))
         rows = [[k, *[(f"{r['findings'][lab][k]['intervals']}; holds for {r['findings'][lab][k]['holds_seeds']} "
                        f"of {r['findings'][lab][k]['n_seeds']} seeds") if k in r["findings"].get(lab, {}) else "n/a"
                       for lab in labels]] for k in names]
-        L += _table(["finding", *[f"dt × {lab}" for lab in labels]], rows)
+        L += markdown_table(["finding", *[f"dt × {lab}" for lab in labels]], rows)
     L += cost_lines(cost, labels)
     return "\n".join(L)
 
 
 def write_report(result: dict, config: dict, stamp: dict, cost: pd.DataFrame | None, md_path, html_path,
                  json_path) -> None:
-    from .io import write_json, write_text
-    from .report import markdown_to_html
-
     md = build_markdown(result, config, stamp, cost)
     write_text(md, md_path)
     write_text(markdown_to_html(md, "iceshear: time-step convergence"), html_path)

@@ -5,8 +5,8 @@ config/shape.yaml): its campaign root (``results`` key: metrics/findings.json, t
 pack/<size>/seed<k>/pack_info.csv, benchmarks/shear/...tsv, shear/.../timeseries.csv) and its roughness
 drag runs (<roughness_root>/<size>/<model>/<bed>/mu<mu>/drag.csv). Pure functions build the rows;
 :func:`build_markdown` words them; :func:`write_report` writes. The findings' numbers and intervals are
-the campaign's own (analysis/tables.py findings, analysis/stats.py bootstrap); nothing is recomputed
-except the drops' alignment with the bump period (analysis/roughness.py).
+the campaign's own (analysis/tables/findings.py, analysis/measures/stats.py bootstrap); nothing is recomputed
+except the drops' alignment with the bump period (analysis/measures/roughness.py).
 """
 from __future__ import annotations
 
@@ -17,11 +17,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import metrics as M
-from .config import block_geometry, findings_spec, merge_configs
-from .report import _fmt, _interval, _table, finding_titles
-from .roughness import drop_alignment, roughness_of_table
-from .templates import shape_metrics
+from ..measures import metrics as M
+from ..measures.roughness import drop_alignment, roughness_of_table
+from ..report.campaign import finding_titles
+from ..report.markdown import interval_cell, markdown_table, number
+from ..setup.config import block_geometry, merge_configs
+from ..setup.geometry import shape_metrics
+from ..setup.specs import findings_spec
+from ..tables.findings import force_ratio_key, sawtooth_ratio, sawtooth_ratio_key
 
 DRAG_WINDOW_START = 0.005    # [m] of drive displacement: the drive's start-up (~0.2 mm) is long over
 BIG_DROP = 0.2               # [-] a "big" drop (a sawtooth tooth) is at least this fraction of the mean force
@@ -42,7 +45,7 @@ def block_model_of(config: dict, size: str) -> str:
 
 
 def template_shape(config: dict, size: str) -> dict:
-    """Analytic shape of a model's template (analysis/templates.py): a clump's shape metrics; for a
+    """Analytic shape of a model's template (analysis/setup/geometry.py): a clump's shape metrics; for a
     superquadric block its blockiness and area error (flat faces: no bumps, no nesting angle)."""
     g = block_geometry(config, size)
     b = config["block_sizes"][size]
@@ -90,7 +93,7 @@ def packing(res: Path, size: str) -> pd.DataFrame:
 
 def energy_closure(res: Path, size: str, cases: list[str] | None = None) -> pd.DataFrame:
     """Energy books of each shear run (tables/runs.csv: budget_closure_fraction = (work in - change of
-    stored - dissipated) / work in over the run; analysis/metrics.py): seed, case, closure."""
+    stored - dissipated) / work in over the run; analysis/measures/metrics.py): seed, case, closure."""
     f = res / "tables" / "runs.csv"
     if not f.exists():
         return pd.DataFrame(columns=["seed", "case", "closure"])
@@ -109,8 +112,8 @@ def bump_period(config: dict, size: str) -> float:
 
 
 def run_alignment(ts: pd.DataFrame, config: dict, period: float) -> dict:
-    """The sawtooth metric's force drops of one run (analysis.metrics.sawtooth_index, the campaign's
-    window and threshold) tested for the bump period (analysis.roughness.drop_alignment)."""
+    """The sawtooth metric's force drops of one run (analysis.measures.metrics.sawtooth_index, the campaign's
+    window and threshold) tested for the bump period (analysis.measures.roughness.drop_alignment)."""
     an = config["analysis"]
     d0, d1 = an["force_window"]
     st = an["sawtooth"]
@@ -172,7 +175,7 @@ def closest_to_rectangles(roughness: dict[str, list[dict]], bed: str = "fixed") 
 
 
 def intervals_overlap(a: dict | None, b: dict | None) -> bool | None:
-    """Two bootstrap intervals (analysis.stats.Interval dicts) overlap; None if either is missing."""
+    """Two bootstrap intervals (analysis.measures.stats.Interval dicts) overlap; None if either is missing."""
     if not a or not b or not all(np.isfinite([a["lo"], a["hi"], b["lo"], b["hi"]])):
         return None
     return bool(a["lo"] <= b["hi"] and b["lo"] <= a["hi"])
@@ -240,12 +243,12 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
             rows.append([m, models[m]["model"], sh["layout"], "1 body", "n/a", f"{100 * sh['area_error']:+.2f} %",
                          "0 (flat faces)", "0"])
         elif sh:
-            rows.append([m, models[m]["model"], sh["layout"], sh["nsph"], _fmt(sh["corner_radius"] * 1e3),
-                         f"{100 * sh['area_error']:+.2f} %", f"{_fmt(sh['bump_long'] * 1e3)} / {_fmt(sh['bump_short'] * 1e3)}",
+            rows.append([m, models[m]["model"], sh["layout"], sh["nsph"], number(sh["corner_radius"] * 1e3),
+                         f"{100 * sh['area_error']:+.2f} %", f"{number(sh['bump_long'] * 1e3)} / {number(sh['bump_short'] * 1e3)}",
                          f"{sh['nesting_deg_long']:.1f} / {sh['nesting_deg_short']:.1f}"])
         else:
             rows.append([m, models[m]["model"], "n/a", "n/a", "n/a", "n/a", "0 (flat faces)", "0"])
-    L += _table(["model", "block model", "layout", "spheres", "corner radius [mm]", "outline area error",
+    L += markdown_table(["model", "block model", "layout", "spheres", "corner radius [mm]", "outline area error",
                  "bump height long / short side [mm]", "nesting angle long / short [deg]"], rows)
     # ---- roughness
     L += ["## Roughness (drag test, inputs/roughness/drag.in)", "",
@@ -254,28 +257,28 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     rows = []
     for m in names:
         for r in sorted(models[m]["roughness"], key=lambda r: (r["bed"], r["mu"])):
-            rows.append([m, r["bed"], _fmt(r["mu"]), f"{r['mean_excess']:+.4f}", _fmt(r["amplitude"]),
-                         _fmt(r["period"] * 1e3) if np.isfinite(r["period"]) else "none", _fmt(r["std_ratio"]),
-                         f"{_fmt(r['min_ratio'])} … {_fmt(r['max_ratio'])}", f"{r['dissipation_excess']:+.4f}",
-                         _fmt(r["lift_range"] * 1e3)])
-    L += _table(["model", "bed", "μ", "mean Ft/Fn − μ", "amplitude", "period [mm]", "std Ft/Fn", "Ft/Fn range",
+            rows.append([m, r["bed"], number(r["mu"]), f"{r['mean_excess']:+.4f}", number(r["amplitude"]),
+                         number(r["period"] * 1e3) if np.isfinite(r["period"]) else "none", number(r["std_ratio"]),
+                         f"{number(r['min_ratio'])} … {number(r['max_ratio'])}", f"{r['dissipation_excess']:+.4f}",
+                         number(r["lift_range"] * 1e3)])
+    L += markdown_table(["model", "bed", "μ", "mean Ft/Fn − μ", "amplitude", "period [mm]", "std Ft/Fn", "Ft/Fn range",
                  "dissipation/(Fn·slip) − μ", "lift range [mm]"], rows)
     best, scores = closest_to_rectangles({m: models[m]["roughness"] for m in names})
     if best:
         L += [f"**Closest to the paper's rectangles** (smallest mean of |excess| + amplitude + |dissipation excess| "
-              f"over μ on the fixed bed): **{best}** (" + ", ".join(f"{m} {_fmt(s)}" for m, s in scores.items()) + ").", ""]
+              f"over μ on the fixed bed): **{best}** (" + ", ".join(f"{m} {number(s)}" for m, s in scores.items()) + ").", ""]
     # ---- cost and packing
     L += ["## Cost per run and packing density", ""]
     rows = []
     for m in names:
         c, p = models[m]["costs"], models[m]["packing"]
-        rows.append([m, len(c), _fmt(c["s"].median()) if len(c) else "n/a",
-                     f"{_fmt(c['s'].min())} … {_fmt(c['s'].max())}" if len(c) else "n/a",
-                     _fmt(c["cpu_time"].median()) if len(c) else "n/a",
-                     _fmt(p["phi"].mean()) if len(p) and "phi" in p else "n/a",
-                     f"{_fmt(p['phi'].min())} … {_fmt(p['phi'].max())}" if len(p) and "phi" in p else "n/a",
+        rows.append([m, len(c), number(c["s"].median()) if len(c) else "n/a",
+                     f"{number(c['s'].min())} … {number(c['s'].max())}" if len(c) else "n/a",
+                     number(c["cpu_time"].median()) if len(c) else "n/a",
+                     number(p["phi"].mean()) if len(p) and "phi" in p else "n/a",
+                     f"{number(p['phi'].min())} … {number(p['phi'].max())}" if len(p) and "phi" in p else "n/a",
                      int(p["nspheres"].iloc[0]) if len(p) and "nspheres" in p else "n/a"])
-    L += _table(["model", "shear runs", "median wall time [s]", "range [s]", "median CPU time [s]", "mean φ",
+    L += markdown_table(["model", "shear runs", "median wall time [s]", "range [s]", "median CPU time [s]", "mean φ",
                  "φ range", "spheres"], rows)
     L += ["Wall and CPU times are Snakemake's benchmark of each shear job on the shared 2-core machine (other "
           "jobs running; CPU time depends less on the load): compare them between models only roughly. "
@@ -283,7 +286,7 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
     # ---- energy books
     L += ["## Energy books", "",
           "Closure of each shear run's energy books, (work in − change of stored − dissipated) / work in over the run "
-          "(analysis/metrics.py; the campaign's clumps close to 0.1 %). A model whose books do not close creates or "
+          "(analysis/measures/metrics.py; the campaign's clumps close to 0.1 %). A model whose books do not close creates or "
           "loses energy that the contact tallies do not see: its dissipation histograms (Fig. 5, finding 3) then "
           "include that energy, and its forces the agitation it causes.", ""]
     rows = []
@@ -293,13 +296,13 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
             rows.append([m, 0, "n/a", "n/a", "n/a"])
             continue
         c = e["closure"].astype(float) * 100
-        by_case = "; ".join(f"{k} {_fmt(g.median())}" for k, g in c.groupby(e["case"]))
-        rows.append([m, len(e), f"{_fmt(c.min())} … {_fmt(c.max())}", _fmt(c.abs().median()), by_case])
-    L += _table(["model", "shear runs", "closure range [%]", "median |closure| [%]", "median per case [%]"], rows)
+        by_case = "; ".join(f"{k} {number(g.median())}" for k, g in c.groupby(e["case"]))
+        rows.append([m, len(e), f"{number(c.min())} … {number(c.max())}", number(c.abs().median()), by_case])
+    L += markdown_table(["model", "shear runs", "closure range [%]", "median |closure| [%]", "median per case [%]"], rows)
     # ---- findings
     L += ["## Findings per block model", ""]
-    keys = {1: [f"force_ratio {sp['reference']}/{c}" for c in sp["compared"]],
-            2: [f"sawtooth_ratio {sp['reference']}/{sp['baseline2']}"],
+    keys = {1: [force_ratio_key(sp["reference"], c) for c in sp["compared"]],
+            2: [sawtooth_ratio_key(sp["reference"], sp["baseline2"])],
             3: [f"{k} {c}" for k in ("lobe_ratio", "saddle_ratio") for c in (sp["reference"], sp["baseline3"])]}
     vkey = {1: "finding1", 2: "finding2", 3: "finding3"}
     for i in (1, 2, 3):
@@ -315,8 +318,8 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
                 rows.append([m, "not run", "n/a", *["n/a"] * len(keys[i]), "n/a"])
                 continue
             rows.append([m, held, "; ".join(f"seed {g['seed']}: {_seed_value(g, i, sp)}" for g in groups),
-                         *[_interval(iv["metrics"].get(k)) for k in keys[i]], iv["verdicts"].get(vkey[i], "n/a")])
-        L += _table(["model", "held per seed", "per seed", *keys[i], "verdict on the intervals"], rows)
+                         *[interval_cell(iv["metrics"].get(k)) for k in keys[i]], iv["verdicts"].get(vkey[i], "n/a")])
+        L += markdown_table(["model", "held per seed", "per seed", *keys[i], "verdict on the intervals"], rows)
     dep = dependence({m: models[m]["findings"] for m in names if models[m]["findings"]}, size)
     if dep:
         L += ["### Which findings depend on the block model", "",
@@ -326,7 +329,7 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
         rows = [[k, "; ".join(f"{m}: {v}" for m, v in d["verdicts"].items()),
                  {True: "yes", False: "no", None: "undetermined"}[d["depends"]],
                  "; ".join(d["disjoint_intervals"]) or "none"] for k, d in dep.items()]
-        L += _table(["finding", "verdicts", "depends on the model", "disjoint intervals"], rows)
+        L += markdown_table(["finding", "verdicts", "depends on the model", "disjoint intervals"], rows)
     # ---- drops vs bump period
     L += ["## Do the sawtooth's force drops come at the bump period?", "",
           "Rayleigh test of the drops' phases 2π d / s (d: shear displacement at the drop's peak, s: the sphere "
@@ -340,18 +343,18 @@ def build_markdown(models: dict[str, dict], size: str, campaign_alignment: list[
         if not rows_a:
             continue
         pool = pooled_alignment(rows_a)
-        L += [f"**{label}** (s = {_fmt(period * 1e3)} mm): {pool['n_below_005']} of {pool['k']} runs with p < 0.05; "
-              f"Fisher's pooled p = {_fmt(pool['p_fisher'])}; rank median {_fmt(pool['median_rank_fraction'])}, mean "
-              f"{_fmt(pool['mean_rank_fraction'])} (z = {_fmt(pool['rank_z'], 2)} against uniform ranks; ≪ 0 would "
+        L += [f"**{label}** (s = {number(period * 1e3)} mm): {pool['n_below_005']} of {pool['k']} runs with p < 0.05; "
+              f"Fisher's pooled p = {number(pool['p_fisher'])}; rank median {number(pool['median_rank_fraction'])}, mean "
+              f"{number(pool['mean_rank_fraction'])} (z = {number(pool['rank_z'], 2)} against uniform ranks; ≪ 0 would "
               "mean the bump period stands out).", ""]
         big = pooled_alignment([{"p": r["p_big"], "rank_fraction": float("nan")} for r in rows_a])
         L += [f"Big drops only (≥ {BIG_DROP:g} × the mean force): {big['n_below_005']} of {big['k']} runs with "
-              f"p < 0.05; Fisher's pooled p = {_fmt(big['p_fisher'])}.", ""]
-        L += _table(["seed", "case", "drops", "median spacing [mm]", "R", "p", "median R of the others", "rank",
+              f"p < 0.05; Fisher's pooled p = {number(big['p_fisher'])}.", ""]
+        L += markdown_table(["seed", "case", "drops", "median spacing [mm]", "R", "p", "median R of the others", "rank",
                      "big drops", "R big", "p big"],
-                    [[r["seed"], r["case"], r["n"], _fmt(r["median_spacing"] * 1e3), _fmt(r["R"]), _fmt(r["p"]),
-                      _fmt(r["R_median_others"]), _fmt(r["rank_fraction"]), r["n_big"], _fmt(r["R_big"]),
-                      _fmt(r["p_big"])]
+                    [[r["seed"], r["case"], r["n"], number(r["median_spacing"] * 1e3), number(r["R"]), number(r["p"]),
+                      number(r["R_median_others"]), number(r["rank_fraction"]), r["n_big"], number(r["R_big"]),
+                      number(r["p_big"])]
                      for r in sorted(rows_a, key=lambda r: (r["case"], r["seed"]))])
     return "\n".join(L) + "\n"
 
@@ -361,10 +364,9 @@ def _seed_value(g: dict, finding: int, sp: dict) -> str:
     sawtooth ratio to the baseline, 3 the reference's two-cloud verdict."""
     ref = sp["reference"]
     if finding == 1:
-        return _fmt(g["ratios"].get(f"{ref}/{sp['comparable_to']}"))
+        return number(g["ratios"].get(f"{ref}/{sp['comparable_to']}"))
     if finding == 2:
-        a, b = g["sawtooth_index"].get(ref), g["sawtooth_index"].get(sp["baseline2"])
-        return _fmt(a / b) if a is not None and b else "n/a"
+        return number(sawtooth_ratio(g["sawtooth_index"], ref, sp["baseline2"]))
     return str(g["two_clouds"].get(ref))
 
 

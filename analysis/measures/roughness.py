@@ -6,7 +6,7 @@ over a window of drive displacement [start, end]:
 
 * **mean excess** = mean(Ft/Fn) - mu, Ft/Fn the ratio of the contact force the bed exerts on the block
   (against the motion) to the normal force; mean over displacement (trapezoid, as
-  :func:`analysis.metrics.mean_shear_force`) over whole periods of the bed (block length + clearance;
+  :func:`analysis.measures.metrics.mean_shear_force`) over whole periods of the bed (block length + clearance;
   the drag test's default covers one) or, without a bed, of the modulation;
 * **modulation period** = 1 / the wavenumber of the highest local maximum of the periodogram of Ft/Fn
   (linear trend removed, Hann window, zero-padded 16x), among periods at most 2/3 of the window (at
@@ -18,7 +18,7 @@ over a window of drive displacement [start, end]:
 All are 0 (excess, amplitude) for a true rectangle on a flat face.
 
 The second part asks whether the force drops of the campaign's sawtooth metric
-(:func:`analysis.metrics.force_drops`) come at the bump period: the **Rayleigh test** of the drops'
+(:func:`analysis.measures.metrics.force_drops`) come at the bump period: the **Rayleigh test** of the drops'
 phases 2 pi d / period (d the displacement at the drop's peak): R = |mean exp(i phase)| (1 = every drop at
 the same phase of the bump period, ~1/sqrt(n) for phases at random) and its p-value
 exp(sqrt(1 + 4n + 4(n^2 - (nR)^2)) - (1 + 2n)) (Zar, Biostatistical Analysis, eq. 27.4), with the
@@ -35,32 +35,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .metrics import mean_shear_force
+from .resample import uniform_resample
 
 PAD = 16                 # zero padding of the periodogram (peak location to a fraction of a bin)
 MIN_PERIODS = 1.5        # periods the window must hold for a modulation period to be reported
 
 
 # ----------------------------------------------------------------------------- spectrum and fit
-def _uniform(x: np.ndarray, y: np.ndarray, start: float, end: float) -> tuple[np.ndarray, np.ndarray]:
-    ok = np.isfinite(x) & np.isfinite(y)
-    x, y = x[ok], y[ok]
-    order = np.argsort(x, kind="stable")
-    x, y = x[order], y[order]
-    sel = (x >= start) & (x <= end)
-    if sel.sum() < 8:
-        raise ValueError(f"fewer than 8 samples in the window [{start}, {end}] m "
-                         f"(data cover [{x.min() if x.size else np.nan}, {x.max() if x.size else np.nan}] m)")
-    step = float(np.median(np.diff(x[sel])))
-    if not step > 0:
-        raise ValueError("the displacement does not advance in the window")
-    g = start + step * np.arange(int(math.floor((end - start) / step + 1e-9)) + 1)
-    return g, np.interp(g, x, y)
-
-
 def modulation_period(x: ArrayLike, y: ArrayLike, start: float, end: float) -> float:
     """Period [m of x] of the highest periodogram peak of y(x) over [start, end] (linear trend removed,
     Hann window, zero-padded PAD x), among periods <= (end - start) / MIN_PERIODS; NaN if y is flat."""
-    g, v = _uniform(np.asarray(x, float), np.asarray(y, float), start, end)
+    g, v = uniform_resample(x, y, start, end, min_samples=8)
     t = g - g.mean()
     v = v - np.polyval(np.polyfit(t, v, 1), t)
     if not np.any(np.abs(v) > 1e-12 * max(1.0, float(np.abs(y).max() if np.size(y) else 1.0))):
@@ -87,7 +72,7 @@ def modulation_period(x: ArrayLike, y: ArrayLike, start: float, end: float) -> f
 
 def sinusoid_fit(x: ArrayLike, y: ArrayLike, period: float, start: float, end: float) -> tuple[float, float]:
     """Least-squares y ~ c0 + c1 x + A sin(2 pi x / period + phase) over [start, end]: (A, phase)."""
-    g, v = _uniform(np.asarray(x, float), np.asarray(y, float), start, end)
+    g, v = uniform_resample(x, y, start, end, min_samples=8)
     if not (np.isfinite(period) and period > 0):
         return float("nan"), float("nan")
     w = 2 * math.pi / period

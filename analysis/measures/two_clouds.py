@@ -17,7 +17,7 @@ plot; they are separated by a lower-energy zone." The test here makes that readi
 
 The verdict is asked at the histogram's own bin width and at twice it (``rebin``): a finding that
 depends on the bin width is reported as undetermined. Pure functions, no plotting
-(:mod:`analysis.figures` draws what is judged here).
+(:mod:`analysis.report.figures` draws what is judged here).
 """
 from __future__ import annotations
 

@@ -99,3 +99,47 @@ def test_no_doc_or_config_cites_a_file_outside_the_repository():
     outside = re.compile(re.escape("../" + "shared/") + "|(?<![\\w/])" + re.escape("notes/" + "fig5"))
     bad = [f for f in files if outside.search((ROOT / f).read_text(errors="replace"))]
     assert not bad, f"cite files outside the repository (bring them into docs/measured/ or drop the citation): {bad}"
+
+
+# ----------------------------------------------------------------------------- analysis/ by role (issue 30, item 3)
+MAX_MODULE_LINES = 400
+
+
+def test_no_analysis_module_is_over_400_lines():
+    long = {str(p.relative_to(ROOT)): n for p in sorted((ROOT / "analysis").rglob("*.py"))
+            if (n := len(p.read_text().splitlines())) > MAX_MODULE_LINES}
+    assert not long, f"modules over {MAX_MODULE_LINES} lines (split them by what they do): {long}"
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def private_names_across_modules(path: Path) -> list[str]:
+    """``from analysis... import _x`` (or ``from . import _x``), and ``M._x`` of a module ``M`` imported from
+    analysis: a private name used outside the module that defines it."""
+    import ast
+
+    tree = ast.parse(path.read_text(), str(path))
+    bad, modules = [], set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").split(".")[0] == "analysis"):
+            for a in node.names:
+                if _private(a.name):
+                    bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: imports {a.name} from "
+                               f"{'.' * node.level}{node.module or ''}")
+                modules.add(a.asname or a.name)
+        elif isinstance(node, ast.Import):
+            modules |= {a.asname or a.name for a in node.names if a.name.split(".")[0] == "analysis"}
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and _private(node.attr) and isinstance(node.value, ast.Name)
+                and node.value.id in modules):
+            bad.append(f"{path.relative_to(ROOT)}:{node.lineno}: uses {node.value.id}.{node.attr}")
+    return bad
+
+
+def test_no_private_name_of_analysis_is_used_across_modules():
+    files = [*sorted((ROOT / "analysis").rglob("*.py")), *sorted((ROOT / "tools").glob("*.py")),
+             *sorted((ROOT / "tests").glob("*.py"))]
+    bad = [b for f in files for b in private_names_across_modules(f)]
+    assert not bad, "private names used across modules (make them public, named by what they do):\n" + "\n".join(bad)

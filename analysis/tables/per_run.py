@@ -139,7 +139,7 @@ def run_histograms(rundir: Path, ts: pd.DataFrame, thickness: float, window: tup
     return out
 
 
-def fig5_judgements(hists: dict, spec: dict, fast_speed: float) -> dict:
+def finding3_judgements(hists: dict, spec: dict, fast_speed: float) -> dict:
     """Finding 3 read from every (source, window) histogram of a run: the two-cloud test, the shares
     below the low speed and at >= fast_speed, and the stick part of the low-speed paper measure."""
     out = {}
@@ -254,7 +254,7 @@ def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict
         if b["bimodal"]:
             out["clouds"] = {"low_speed": cloud_location(whole, -np.inf, b["gap_logv"] - 1e-9),
                              "high_speed": cloud_location(whole, b["gap_logv"] + 1e-9, np.inf)}
-        out["fig5"] = fig5_judgements(hists, spec, diag["fast_speed"])
+        out["fig5"] = finding3_judgements(hists, spec, diag["fast_speed"])
         src, win = judged_selection(hists)
         out["finding3_judged"] = f"{src}.{win}"
         tot = whole.groupby("contact")[["e_paper", "e_friction"]].sum()

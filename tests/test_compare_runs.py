@@ -45,3 +45,30 @@ def test_cpu_seconds_sums_the_benchmark_files(tmp_path):
         f.write_text("s\th:m:s\tmax_rss\tcpu_time\n104.4\t0:01:44\t204.8\t%g\n" % cpu)
     got = cr.cpu_seconds(tmp_path)
     assert got == {"pack": 20.0, "shear": 380.0, "shear large": 80.0, "shear small": 300.0}
+
+
+def test_paired_seeds_use_their_own_differences():
+    """The same packings in both trees: the scatter of the per-seed differences decides, not the two
+    trees' scatter. Here the seeds scatter widely (sd 10) but every seed moves by +1 +- 0.1:
+    paired, the change is far beyond 2 s.e.; unpaired it is not."""
+    before = [10.0, 30.0, 50.0, 20.0]
+    after = [b + 1.0 + 0.1 * k for k, b in enumerate(before)]
+    rows = [{"size": "small", "case": "ratestate", "seed": s, "tree": t, "f": v, "same_packing": True}
+            for t, vals in (("before", before), ("after", after)) for s, v in enumerate(vals, 1)]
+    (r,) = cr.case_table(pd.DataFrame(rows), "f").itertuples()
+    assert r.paired is True and r.beyond_2se is True
+    assert (r.before_median, r.after_median) == (25.0, pytest.approx(26.2))
+    unpaired = [dict(x, same_packing=False) for x in rows]
+    (u,) = cr.case_table(pd.DataFrame(unpaired), "f").itertuples()
+    assert u.paired is False and u.beyond_2se is False
+
+
+def test_same_packing_compares_bytes(tmp_path):
+    for tree, dump in (("a", "x"), ("b", "x"), ("c", "y")):
+        d = tmp_path / tree / "pack" / "small" / "seed1"
+        (d / "dump").mkdir(parents=True)
+        (d / "pack_info.csv").write_text("size,seed\nsmall,1\n")
+        (d / "dump" / "pack_final.dump").write_text(dump)
+    assert cr.same_packing(tmp_path / "a", tmp_path / "b", "small", 1)
+    assert not cr.same_packing(tmp_path / "a", tmp_path / "c", "small", 1)
+    assert not cr.same_packing(tmp_path / "a", tmp_path / "b", "small", 2)     # no such packing

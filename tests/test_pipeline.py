@@ -23,12 +23,15 @@ ROOT = Path(__file__).resolve().parent.parent
 
 from analysis import cli
 from analysis.config import merge_configs
+from analysis.jams import jam_summary
 from analysis.metrics import mean_shear_force
 from liggghts_run import check_resumed_shear, kill_between_checkpoints, read_resume_state
 
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 needs_snakemake = pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
 CASES = ["mu0.1", "mu0.4", "mu0.7", "ratedep"]
+JAM_PROXY_TOL = 0.1   # [-] |contacts' spring energy / the books' stored energy - 1| at the end of a CI shear: the dumped
+#   forces include the dashpots; measured 0.977-1.036 over the five CI cases (seed 1, 2026-12-18), a 3x margin
 FINDINGS = ["Finding 1", "Finding 2", "Finding 3"]
 
 
@@ -364,6 +367,11 @@ def test_ci_campaign_end_to_end(tmp_path):
         assert np.isfinite(r["sawtooth_index"]) and np.isfinite(r["budget_closure_fraction"])
         assert abs(r["hist_vs_totals_rel_diff"]) < 1e-3       # histogram (b) sums to the engine's totals
         assert ts["displacement"].max() == pytest.approx(cfg["loading"]["displacement"], rel=0.01)
+        # the contacts at the end account for the energy the books say is stored (analysis/jams.py: the
+        # dumped forces include the dashpots, a few per cent at the end of a shear; JAM_PROXY_TOL)
+        j, places = jam_summary(res / "shear" / r["size"] / f"seed{r['seed']}" / r["case"])
+        assert abs(j["proxy_over_books"] - 1.0) < JAM_PROXY_TOL, (r["case"], j)
+        assert places["share"].sum() == pytest.approx(1.0, rel=1e-12)
     m = json.loads((res / "metrics" / "findings.json").read_text())
     for g in m["groups"]:
         assert all(np.isfinite(v) for v in g["ratios"].values())

@@ -13,7 +13,7 @@ and runs.csv (one row per run and tree), and prints both trees' CPU time from Sn
 files (pack and shear jobs: the campaign's cost before and after a speed-up, the same command). Reads, per run, results/tables/runs/<size>/seed<k>/<case>/run_metrics.json and
 results/shear/<size>/seed<k>/<case>/timeseries.csv.
 
-A run is called **jammed** when the elastic energy stored in its contacts at the end of the shear
+A run is called **jammed** (analysis/jams.py) when the elastic energy stored in its contacts at the end of the shear
 exceeds JAM_SHARE (5 %) of the work put in: a rubble that shears stores little at the end, a locked
 chain of blocks holds its springs (the jam of af7c740's large seed 2, mu = 0.7: 24 J of 42 J). The
 report lists every run's share, so the threshold can be judged against the runs themselves.
@@ -35,8 +35,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from analysis.io import read_timeseries  # noqa: E402
-
-JAM_SHARE = 0.05
+from analysis.jams import JAM_SHARE, is_jammed, jam_summary, stored_share  # noqa: E402,F401
 
 
 def run_dirs(results: Path) -> list[tuple[str, int, str, Path]]:
@@ -47,14 +46,6 @@ def run_dirs(results: Path) -> list[tuple[str, int, str, Path]]:
         out.append((size, seed, case, m.parent))
     return out
 
-
-def stored_share(elastic_end: float, work_in: float) -> float:
-    """Elastic energy stored at the end as a share of the work put in (nan without work)."""
-    return elastic_end / work_in if work_in > 0 else float("nan")
-
-
-def is_jammed(elastic_end: float, work_in: float, share: float = JAM_SHARE) -> bool:
-    return stored_share(elastic_end, work_in) > share
 
 
 def run_row(results: Path, size: str, seed: int, case: str, tables: Path) -> dict:
@@ -78,7 +69,22 @@ def run_row(results: Path, size: str, seed: int, case: str, tables: Path) -> dic
     row["elastic_end"] = float(np.asarray(el, float)[-1])
     row["stored_share"] = stored_share(row["elastic_end"], row["work_in"])
     row["jammed"] = is_jammed(row["elastic_end"], row["work_in"])
+    # where the stored energy sits (the contacts at the end; runs made before the deck wrote them have none)
+    rundir = results / "shear" / size / f"seed{seed}" / case
+    row["place"], row["place_share"] = None, float("nan")
+    if (rundir / "dump" / "contacts_final.dump").is_file():
+        j, _ = jam_summary(rundir)
+        row["place"], row["place_share"] = j["place"], j["place_share"]
     return row
+
+
+def same_packing(before: Path, after: Path, size: str, seed: int) -> bool:
+    """Whether the two trees sheared the same packing of (size, seed): its final dump and pack_info.csv
+    byte for byte the same (then the runs are paired: only the shear differs)."""
+    files = ("pack_info.csv", "dump/pack_final.dump")
+    pb, pa = (t / "pack" / size / f"seed{seed}" for t in (before, after))
+    return all((pb / f).is_file() and (pa / f).is_file() and (pb / f).read_bytes() == (pa / f).read_bytes()
+               for f in files)
 
 
 def collect(results: Path, label: str) -> pd.DataFrame:
@@ -90,10 +96,21 @@ def collect(results: Path, label: str) -> pd.DataFrame:
     return df
 
 
+def paired_differences(g: pd.DataFrame, metric: str) -> pd.Series | None:
+    """after - before per seed when every seed of the case was sheared from the same packing in both trees
+    (the ``same_packing`` column) and has the metric in both; else None."""
+    if "same_packing" not in g or not g["same_packing"].all():
+        return None
+    w = g.pivot_table(index="seed", columns="tree", values=metric, aggfunc="first")
+    if not {"before", "after"} <= set(w.columns) or w.isna().any().any() or len(w) < 2:
+        return None
+    return (w["after"] - w["before"]).astype(float)
+
+
 def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
     """Per size and case: mean and sample sd over seeds before and after, the change of the mean and
-    whether it lies beyond twice its standard error (the seeds of the two trees as independent
-    samples: the packings differ between the commits too)."""
+    whether it lies beyond twice its standard error: of the per-seed differences where both trees
+    sheared the same packings (paired), else of the two trees' seeds as independent samples."""
     out = []
     for (size, case), g in df.groupby(["size", "case"], sort=True):
         b = g[g.tree == "before"][metric].astype(float).dropna()
@@ -101,9 +118,13 @@ def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
         se = math.sqrt((b.var(ddof=1) / len(b) if len(b) > 1 else float("nan")) +
                        (a.var(ddof=1) / len(a) if len(a) > 1 else float("nan")))
         d = a.mean() - b.mean()
+        pairs = paired_differences(g, metric)
+        if pairs is not None:       # the same packings: the seeds' own differences carry the scatter
+            se = pairs.std(ddof=1) / math.sqrt(len(pairs)) if len(pairs) > 1 else float("nan")
         out.append({"size": size, "case": case, "n_before": len(b), "n_after": len(a),
+                    "paired": pairs is not None,
                     "before_mean": b.mean(), "before_sd": b.std(ddof=1), "after_mean": a.mean(),
-                    "after_sd": a.std(ddof=1), "change": d, "change_rel": d / b.mean() if b.mean() else float("nan"),
+                    "after_sd": a.std(ddof=1), "before_median": b.median(), "after_median": a.median(), "change": d, "change_rel": d / b.mean() if b.mean() else float("nan"),
                     "beyond_2se": bool(abs(d) > 2 * se) if se == se else None})
     return pd.DataFrame(out)
 
@@ -141,6 +162,11 @@ def fmt(x, spec=".3g") -> str:
     return format(x, spec)
 
 
+def place(r) -> str:
+    """Where most of a run's stored energy sits and its share ('–' without the contacts at the end)."""
+    return "–" if not isinstance(r.place, str) else f"{r.place} ({r.place_share:.0%})"
+
+
 def markdown(df: pd.DataFrame, stamps: dict, cpu: dict | None = None) -> str:
     lines = ["# Before and after: " + stamps["what"], "",
              f"Made by `tools/compare_runs.py` on {stamps['date']}: before = `{stamps['before']}` "
@@ -148,16 +174,20 @@ def markdown(df: pd.DataFrame, stamps: dict, cpu: dict | None = None) -> str:
              f"this file written at commit {stamps['tool_commit']}.", "",
              f"A run is **jammed** when the elastic energy stored at the end exceeds {JAM_SHARE:.0%} of the work "
              "put in. Per case: mean ± sample sd over seeds; 'beyond' = the change of the mean exceeds twice "
-             "its standard error (the two trees' seeds as independent samples: their packings differ too).", ""]
+             "its standard error: " + ("of the per-seed differences (**paired**: every run of both trees sheared the "
+             "same packing, its final dump and pack_info.csv byte for byte the same)" if df["same_packing"].all()
+             else "the two trees' seeds as independent samples (their packings differ)") + ". "
+             "The median over seeds is given beside the mean: a single jammed run cannot move it far.", ""]
     for metric, unit in (("mean_force_per_m", "N/m"), ("sawtooth_index", "-"), ("peak_force_per_m", "N/m"),
                          ("elastic_end", "J"), ("closure_fraction", "-")):
         t = case_table(df, metric)
         lines += [f"## {metric} [{unit}]", "",
-                  "| size | case | before (n) | after (n) | change | beyond 2 s.e. |", "|---|---|---|---|---|---|"]
+                  "| size | case | before (n) | after (n) | change | beyond 2 s.e. | median before | median after |",
+                  "|---|---|---|---|---|---|---|---|"]
         for r in t.itertuples():
             lines.append(f"| {r.size} | {r.case} | {fmt(r.before_mean)} ± {fmt(r.before_sd)} ({r.n_before}) | "
                          f"{fmt(r.after_mean)} ± {fmt(r.after_sd)} ({r.n_after}) | {fmt(r.change_rel, '+.0%')} | "
-                         f"{fmt(r.beyond_2se)} |")
+                         f"{fmt(r.beyond_2se)} | {fmt(r.before_median)} | {fmt(r.after_median)} |")
         lines.append("")
     lines += ["## Jams", "", "| size | case | jammed before | jammed after |", "|---|---|---|---|"]
     for (size, case), g in df.groupby(["size", "case"], sort=True):
@@ -175,11 +205,11 @@ def markdown(df: pd.DataFrame, stamps: dict, cpu: dict | None = None) -> str:
             lines.append(f"| {k} | {fmt(b, '.0f')} | {fmt(a, '.0f')} | {fmt(a / b if b else float('nan'), '.2f')} |")
     lines += ["", "## Every run", "",
               "| tree | size | seed | case | mean F [N/m] | peak F [N/m] | sawtooth | stored at end [J] | work [J] | "
-              "stored share | closure |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "stored share | most of it at | closure |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in df.sort_values(["size", "case", "seed", "tree"], ascending=[True, True, True, False]).itertuples():
         lines.append(f"| {r.tree} | {r.size} | {r.seed} | {r.case} | {fmt(r.mean_force_per_m)} | "
                      f"{fmt(r.peak_force_per_m)} | {fmt(r.sawtooth_index)} | {fmt(r.elastic_end)} | "
-                     f"{fmt(r.work_in)} | {fmt(r.stored_share, '.2%')} | {fmt(r.closure_fraction, '.1e')} |")
+                     f"{fmt(r.work_in)} | {fmt(r.stored_share, '.2%')} | {place(r)} | {fmt(r.closure_fraction, '.1e')} |")
     return "\n".join(lines) + "\n"
 
 
@@ -197,6 +227,7 @@ def main(argv=None) -> int:
         if not (p / "tables" / "runs").is_dir():
             ap.error(f"{p}: no tables/runs folder (a pipeline results tree is expected)")
     df = pd.concat([collect(args.before, "before"), collect(args.after, "after")], ignore_index=True)
+    df["same_packing"] = [same_packing(args.before, args.after, r.size, r.seed) for r in df.itertuples()]
     stamps = {"what": args.what, "before": str(args.before), "after": str(args.after),
               "before_commit": args.before_commit or git_commit(args.before),
               "after_commit": args.after_commit or git_commit(args.after),

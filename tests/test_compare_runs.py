@@ -72,3 +72,13 @@ def test_same_packing_compares_bytes(tmp_path):
     assert cr.same_packing(tmp_path / "a", tmp_path / "b", "small", 1)
     assert not cr.same_packing(tmp_path / "a", tmp_path / "c", "small", 1)
     assert not cr.same_packing(tmp_path / "a", tmp_path / "b", "small", 2)     # no such packing
+
+
+def test_paired_factor_is_the_geometric_mean_of_the_seeds_ratios():
+    before, after = [1.0, 2.0, 4.0], [2.0, 2.0, 2.0]        # ratios 2, 1, 1/2: geometric mean 1
+    rows = [{"size": "small", "case": "c", "seed": s, "tree": t, "f": v, "same_packing": True}
+            for t, vals in (("before", before), ("after", after)) for s, v in enumerate(vals, 1)]
+    (r,) = cr.case_table(pd.DataFrame(rows), "f").itertuples()
+    assert r.ratio_gmean == pytest.approx(1.0, rel=1e-12)
+    assert r.ratio_log_se == pytest.approx(math.log(2.0) / math.sqrt(3.0), rel=1e-12)   # sd of (ln2, 0, -ln2) = ln2
+    assert cr.factor(r.ratio_gmean, r.ratio_log_se) == "1 ×/÷ 1.49"

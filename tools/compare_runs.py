@@ -107,6 +107,16 @@ def paired_differences(g: pd.DataFrame, metric: str) -> pd.Series | None:
     return (w["after"] - w["before"]).astype(float)
 
 
+def paired_log_ratios(g: pd.DataFrame, metric: str) -> pd.Series | None:
+    """ln(after / before) per seed of paired runs whose metric is > 0 in both trees; else None."""
+    if paired_differences(g, metric) is None:
+        return None
+    w = g.pivot_table(index="seed", columns="tree", values=metric, aggfunc="first").astype(float)
+    if (w <= 0).any().any():
+        return None
+    return np.log(w["after"] / w["before"])
+
+
 def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
     """Per size and case: mean and sample sd over seeds before and after, the change of the mean and
     whether it lies beyond twice its standard error: of the per-seed differences where both trees
@@ -119,10 +129,14 @@ def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
                        (a.var(ddof=1) / len(a) if len(a) > 1 else float("nan")))
         d = a.mean() - b.mean()
         pairs = paired_differences(g, metric)
+        ratio, ratio_se = float("nan"), float("nan")
         if pairs is not None:       # the same packings: the seeds' own differences carry the scatter
             se = pairs.std(ddof=1) / math.sqrt(len(pairs)) if len(pairs) > 1 else float("nan")
+            lr = paired_log_ratios(g, metric)
+            if lr is not None:      # the typical factor a seed moves by (geometric mean) and its s.e. in log
+                ratio, ratio_se = math.exp(lr.mean()), lr.std(ddof=1) / math.sqrt(len(lr))
         out.append({"size": size, "case": case, "n_before": len(b), "n_after": len(a),
-                    "paired": pairs is not None,
+                    "paired": pairs is not None, "ratio_gmean": ratio, "ratio_log_se": ratio_se,
                     "before_mean": b.mean(), "before_sd": b.std(ddof=1), "after_mean": a.mean(),
                     "after_sd": a.std(ddof=1), "before_median": b.median(), "after_median": a.median(), "change": d, "change_rel": d / b.mean() if b.mean() else float("nan"),
                     "beyond_2se": bool(abs(d) > 2 * se) if se == se else None})
@@ -162,6 +176,11 @@ def fmt(x, spec=".3g") -> str:
     return format(x, spec)
 
 
+def factor(gmean: float, log_se: float) -> str:
+    """'1.02 ×/÷ 1.25': the geometric mean of the paired ratios and exp of its standard error in log."""
+    return "–" if gmean != gmean else f"{gmean:.3g} ×/÷ {math.exp(log_se):.3g}"
+
+
 def place(r) -> str:
     """Where most of a run's stored energy sits and its share ('–' without the contacts at the end)."""
     return "–" if not isinstance(r.place, str) else f"{r.place} ({r.place_share:.0%})"
@@ -182,19 +201,20 @@ def markdown(df: pd.DataFrame, stamps: dict, cpu: dict | None = None) -> str:
                          ("elastic_end", "J"), ("closure_fraction", "-")):
         t = case_table(df, metric)
         lines += [f"## {metric} [{unit}]", "",
-                  "| size | case | before (n) | after (n) | change | beyond 2 s.e. | median before | median after |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "| size | case | before (n) | after (n) | change | beyond 2 s.e. | median before | median after | "
+                  "paired: a seed's factor (×/÷ s.e.) |", "|---|---|---|---|---|---|---|---|---|"]
         for r in t.itertuples():
             lines.append(f"| {r.size} | {r.case} | {fmt(r.before_mean)} ± {fmt(r.before_sd)} ({r.n_before}) | "
                          f"{fmt(r.after_mean)} ± {fmt(r.after_sd)} ({r.n_after}) | {fmt(r.change_rel, '+.0%')} | "
-                         f"{fmt(r.beyond_2se)} | {fmt(r.before_median)} | {fmt(r.after_median)} |")
+                         f"{fmt(r.beyond_2se)} | {fmt(r.before_median)} | {fmt(r.after_median)} | "
+                         f"{factor(r.ratio_gmean, r.ratio_log_se)} |")
         lines.append("")
     lines += ["## Jams", "", "| size | case | jammed before | jammed after |", "|---|---|---|---|"]
     for (size, case), g in df.groupby(["size", "case"], sort=True):
         def seeds(tree):
             j = g[(g.tree == tree) & g.jammed]
             return f"{len(j)} of {int((g.tree == tree).sum())}" + (
-                f" (seed {', '.join(str(s) for s in j.seed)})" if len(j) else "")
+                f" (seed {', '.join(str(s) for s in sorted(j.seed))})" if len(j) else "")
         lines.append(f"| {size} | {case} | {seeds('before')} | {seeds('after')} |")
     if cpu:
         keys = sorted(set(cpu["before"]) | set(cpu["after"]))

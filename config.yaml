@@ -119,7 +119,7 @@ analysis:
     well_below: [mu0.4, mu0.7]
     well_below_ratio: 0.75     # [-]
   finding2: {baseline: mu0.1}  # sawtooth: index(reference) > index(baseline)
-  finding3:                    # two clouds in the (log v, log F per metre) energy map (analysis/fig5.py; the
+  finding3:                    # two clouds in the (log v, log F per metre) energy map (analysis/measures/two_clouds.py; the
     baseline: mu0.1            #   criteria's reasons: docs/pipeline.md, Metrics): found for the reference and
     similar: mu0.7             #   not for baseline at both bin widths; similar reported alongside
     sigma: 0.3                 # [decades] Gaussian smoothing of the map in log v and log F

@@ -29,7 +29,7 @@ from analysis.setup.deck_registry import PARAMS, records  # noqa: E402
 from analysis.setup.deck_param import Param  # noqa: E402
 
 TOOL = "tools/make_deck_interface.py"
-BEGIN = "BEGIN GENERATED{} by " + TOOL + " from analysis/params.py: edit the registry, not this block"
+BEGIN = "BEGIN GENERATED{} by " + TOOL + " from analysis/setup/deck_registry.py: edit the registry, not this block"
 END = "END GENERATED{}"
 # checks.in: what the decks set for the checks themselves (vars.in's hand-written part, the match stage)
 CHECK_EXTRAS = "mu_slow=${mu_slow_chk} mu_fast=${mu_fast_chk} engine_key=${engine_key} made=${check_made}"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # inputs/lib/snapshot_hist.sh RUN_DIR STEP -- copy the run's cumulative histograms (histogram.csv and,
 # if written, histogram_pairs.csv) to RUN_DIR/hist/<name>.<STEP>.csv, atomically (tmp + rename).
-# shear.in calls it at the start of Fig. 5's steady window; analysis/window.py subtracts the snapshot
+# shear.in calls it at the start of Fig. 5's steady window; analysis/readers/window.py subtracts the snapshot
 # from the final histogram (docs/interfaces.md).
 set -eu
 d=$1

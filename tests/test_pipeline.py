@@ -346,7 +346,7 @@ def copy_tree(dst: Path) -> Path:
 @needs_engine
 @needs_snakemake
 @pytest.mark.skipif(not _decks_present(), reason="decks inputs/pack.in, inputs/shear.in not present")
-def test_ci_campaign_end_to_end(tmp_path):
+def test_ci_campaign_end_to_end(tmp_path, monkeypatch):
     work = copy_tree(tmp_path / "repo")
     p = subprocess.run([str(SNAKEMAKE), "--cores", "2", "--configfile", "config/ci.yaml"], cwd=work,
                        capture_output=True, text=True, timeout=3600)
@@ -369,6 +369,7 @@ def test_ci_campaign_end_to_end(tmp_path):
         assert ts["displacement"].max() == pytest.approx(cfg["loading"]["displacement"], rel=0.01)
         # the contacts at the end account for the energy the books say is stored (analysis/tables/jams.py: the
         # dumped forces include the dashpots, a few per cent at the end of a shear; JAM_PROXY_TOL)
+        monkeypatch.chdir(work)            # a run's run_state.json names its template relative to the workflow
         j, places = jam_summary(res / "shear" / r["size"] / f"seed{r['seed']}" / r["case"])
         assert abs(j["proxy_over_books"] - 1.0) < JAM_PROXY_TOL, (r["case"], j)
         assert places["share"].sum() == pytest.approx(1.0, rel=1e-12)

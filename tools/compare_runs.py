@@ -72,7 +72,7 @@ def run_row(results: Path, size: str, seed: int, case: str, tables: Path) -> dic
     # where the stored energy sits (the contacts at the end; runs made before the deck wrote them have none)
     rundir = results / "shear" / size / f"seed{seed}" / case
     row["place"], row["place_share"] = None, float("nan")
-    if (rundir / "dump" / "contacts_final.dump").is_file():
+    if (rundir / "contacts" / "pairs_final.dump").is_file():
         j, _ = jam_summary(rundir)
         row["place"], row["place_share"] = j["place"], j["place_share"]
     return row

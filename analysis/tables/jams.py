@@ -5,8 +5,8 @@ the box's walls holds its springs (af7c740's large seed 2 at mu = 0.7 stored 24 
 A run is **jammed** when the elastic energy stored in its contacts at the end exceeds ``JAM_SHARE`` of
 the work put in (the books: ``elastic`` and ``wall_work`` of timeseries.csv).
 
-*Where* comes from the deck's last output, the contacts at the end (``dump/contacts_final.dump``:
-sphere pairs, ``dump/walls_final.dump``: sphere-wall contacts, both with the force on the sphere; see
+*Where* comes from the deck's last output, the contacts at the end (``contacts/pairs_final.dump``:
+sphere pairs, ``contacts/walls_final.dump``: sphere-wall contacts, both with the force on the sphere; see
 inputs/shear.in). A contact's stored energy is that of its springs, F_n^2/(2 k_n) + F_t^2/(2 k_t) with
 k = stiffness x thickness (normal_model_evp.h: the books' elastic energy is the same with the elastic
 force alone, so the dashpots' share of the dumped force makes this an estimate; ``proxy_over_books``
@@ -132,8 +132,8 @@ def stored_by_place(rundir: str | Path, *, kn: float, kt: float, y_split: float,
     """Per place (contact_classes): contacts, their stored energy [J] (spring_energy of the dumped
     forces), its share, and the largest single contact's energy [J], largest first."""
     rundir = Path(rundir)
-    pairs = read_local_dump(rundir / "dump" / "contacts_final.dump", PAIR_COLS)
-    walls = read_local_dump(rundir / "dump" / "walls_final.dump", WALL_COLS)
+    pairs = read_local_dump(rundir / "contacts" / "pairs_final.dump", PAIR_COLS)
+    walls = read_local_dump(rundir / "contacts" / "walls_final.dump", WALL_COLS)
     fn_p, ft_p = pair_force_components(pairs)
     pc, wc = contact_classes(pairs, walls, spheres, y_split=y_split, band=band, faces=faces)
     normal = {"floor": (0, 1), "flange": (0, 1), "side left": (1, 0), "side right": (1, 0)}

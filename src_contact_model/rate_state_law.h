@@ -70,6 +70,15 @@
 #include <algorithm>
 #include <cmath>
 
+// the state update, the scale and sinh/cosh are inlined into contact_step(), and contact_step()
+// into the sub-model's surfacesIntersect (GCC would call them: the calls and the structs returned
+// through memory were a tenth of a contact-step's instructions)
+#if defined(__GNUC__)
+#define ICESHEAR_RS_INLINE inline __attribute__((always_inline))
+#else
+#define ICESHEAR_RS_INLINE inline
+#endif
+
 namespace Iceshear {
 
 struct RateStateLaw
@@ -80,9 +89,10 @@ struct RateStateLaw
     double b_over_a;
     double v0_over_dc;
     double inv_a;
+    double kappa_c;      // 4 (b/a) dc: the first solve's tolerance (contact_step())
 
     RateStateLaw() : mu0(0), a(0), b(0), v0(1), dc(1), tc(0), mu_max(0), v_init(1),
-                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0) {}
+                     frictionless(true), ln_c0(0), b_over_a(0), v0_over_dc(1), inv_a(0), kappa_c(0) {}
 
     // law: 0 = aging (tc ignored, taken as 0), 1 = critical slip time tc
     RateStateLaw(double mu0_, double a_, double b_, double v0_, double dc_, double tc_,
@@ -93,7 +103,8 @@ struct RateStateLaw
         ln_c0(a_ > 0.0 ? mu0_ / a_ - std::log(2.0 * v0_) : 0.0),
         b_over_a(a_ > 0.0 ? b_ / a_ : 0.0),
         v0_over_dc(v0_ / dc_),
-        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0)
+        inv_a(a_ > 0.0 ? 1.0 / a_ : 0.0),
+        kappa_c(4.0 * b_over_a * dc)
     {}
 
     // ln of the scale e^lnC = exp(psi/a)/(2 v0) at state theta
@@ -142,6 +153,60 @@ struct RateStateLaw
         return s;
     }
 
+    // What a contact carries from step to step besides theta (its history, CARRY_N doubles, zeros =
+    // nothing yet), so that its steps need no transcendental call while it stays near the last point
+    // where one was made:
+    //  - CY_LNC, CY_EL, CY_ITH: lnC, e^-lnC and 1/theta_a at a state theta_a where they were formed
+    //    by log and exp (the scale's anchor); scale_near() gets the scale of a state within 0.78 % of
+    //    theta_a by series (a sliding contact's theta moves by ~w dt/(dc + w tc) per step: 5e-7 at
+    //    dt/tc = 5e-7);
+    //  - CY_Z, CY_S, CY_C: z_a = mu/a and sinh, cosh of z_a as formed by exp (the solve's anchor,
+    //    speed()); the solve starts within the anchor's reach of the last step's root;
+    //  - CY_MU, CY_SL, CY_CL: the last step's root mu_l and sinh, cosh of mu_l/a (CY_CL = 0: none),
+    //    from which the next step's solve starts with one Newton step, formed without a series
+    //    (predict() in contact_step()).
+    // The anchors are exact values of the law's functions (not advanced by series from step to step),
+    // so nothing drifts and a step's force does not depend on when they were formed beyond round-off;
+    // CY_MU..CY_CL only move the start.
+    enum { CY_LNC = 0, CY_EL, CY_ITH, CY_Z, CY_S, CY_C, CY_MU, CY_SL, CY_CL, CARRY_N };
+
+    // the scale at theta from the carried anchor (series in r = theta/theta_a - 1, |r| < 2^-7: ln(1+r)
+    // to r^8, relative r^8/9 < 2e-18, and e^-d, |d| = (b/a)|ln(1+r)| < 0.03, to d^8, d^9/9! < 6e-20),
+    // else by log and exp (2 calls), which become the anchor
+    ICESHEAR_RS_INLINE Scale scale_near(const double theta, double * const cy, int & calls) const
+    {
+        const double r = theta * cy[CY_ITH] - 1.0;   // no anchor (CY_ITH = 0): r = -1
+        if (std::fabs(r) < 6.103515625e-5 && std::fabs(b_over_a * r) < 2e-4)
+        {
+            // the usual case (a sliding contact: theta within 2^-14 of the anchor): ln(1+r) to r^4,
+            // relative r^4/5 < 3e-18, and e^-d to d^4, d^5/120 < 3e-21
+            const double d = b_over_a * r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 - 0.25 * r)));
+            Scale s;
+            s.lnC = cy[CY_LNC] + d;
+            s.eL = cy[CY_EL] * (1.0 + d * (-1.0 + d * (0.5 + d * (-1.0 / 6.0 + d * (1.0 / 24.0)))));
+            s.direct = s.eL > 1e-300 && s.eL < 1e300;
+            return s;
+        }
+        if (std::fabs(r) < 0.0078125)
+        {
+            const double l = r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6.0 + r * (1.0 / 7.0 - 0.125 * r)))))));
+            const double d = b_over_a * l;
+            if (std::fabs(d) < 0.03)
+            {
+                Scale s;
+                s.lnC = cy[CY_LNC] + d;
+                s.eL = cy[CY_EL] * (1.0 + d * (-1.0 + d * (0.5 + d * (-1.0 / 6.0 + d * (1.0 / 24.0 + d * (-1.0 / 120.0 + d * (1.0 / 720.0 + d * (-1.0 / 5040.0 + d * (1.0 / 40320.0)))))))));
+                s.direct = s.eL > 1e-300 && s.eL < 1e300;
+                return s;
+            }
+        }
+        calls += 2;
+        const Scale s = scale(theta);
+        cy[CY_LNC] = s.lnC; cy[CY_EL] = s.eL;
+        cy[CY_ITH] = s.direct ? 1.0 / theta : 0.0;   // an anchor only where the series' product applies
+        return s;
+    }
+
     // sinh and cosh of mu/a at the last point where they were formed from an exponential: near it
     // (|dz| <= lim = min(0.05, z/4): no cancellation) sinh and cosh of z + dz follow by the addition
     // theorem with series of sinh dz, cosh dz to dz^9 / 9! (relative 3e-20), so the Newton steps
@@ -149,8 +214,46 @@ struct RateStateLaw
     struct Anchor
     {
         double z, S, C, lim;
-        Anchor() : z(0), S(0), C(1), lim(-1) {}
+        Anchor() : z(0), S(0), C(1), lim(-1), formed(false) {}
+        // the carried anchor (CY_Z, CY_S, CY_C; none while CY_C = 0)
+        explicit Anchor(const double * const cy) : z(cy[CY_Z]), S(cy[CY_S]), C(cy[CY_C]),
+            lim(cy[CY_C] >= 1.0 ? 0.2 : -1.0), formed(false) {}
+        bool formed;   // made by this step (an exponential): to be stored
+        void store(double * const cy) const { if (formed) { cy[CY_Z] = z; cy[CY_S] = S; cy[CY_C] = C; } }
     };
+
+    // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and w' = dw/dmu (w'' is
+    // w/a^2); returns the number of transcendental calls. Direct while e^-lnC and e^(m/a) are in
+    // double range, else in log space (a < ~mu/700 or lnC beyond +-690: rare states)
+    // sinh and cosh of z in [0, 700) without an exponential where that can be done to round-off:
+    // below z = 0.5 sinh by its series (to z^15, relative z^16/17! < 5e-20), above within 0.2 of the
+    // anchor by the addition theorem with series of sinh dz, cosh dz (to dz^13, dz^12: relative
+    // < 3e-23; the anchor has z_a >= 0.5, so sinh(z_a + dz) >= sinh(z_a)/2.1: no cancellation);
+    // below 0.5 cosh = sqrt(1 + sinh^2) (C >= 1: ~1 ulp). false: the anchor is out of reach
+    ICESHEAR_RS_INLINE bool sinh_cosh_near(const double z, const Anchor & an, double & S, double & C) const
+    {
+        if (z < 0.5)
+        {
+            const double q = z * z;
+            S = z * (1.0 + q * (1.0 / 6.0 + q * (1.0 / 120.0 + q * (1.0 / 5040.0 + q * (1.0 / 362880.0 + q * (1.0 / 39916800.0
+                      + q * (1.0 / 6227020800.0 + q * (1.0 / 1307674368000.0))))))));
+            C = std::sqrt(1.0 + S * S);
+            return true;
+        }
+        else
+        {
+            const double dz = z - an.z;
+            if (!(std::fabs(dz) <= an.lim)) return false;
+            const double q = dz * dz;
+            const double ch = 1.0 + q * (0.5 + q * (1.0 / 24.0 + q * (1.0 / 720.0 + q * (1.0 / 40320.0 + q * (1.0 / 3628800.0
+                              + q * (1.0 / 479001600.0))))));
+            const double sh = dz * (1.0 + q * (1.0 / 6.0 + q * (1.0 / 120.0 + q * (1.0 / 5040.0 + q * (1.0 / 362880.0
+                              + q * (1.0 / 39916800.0 + q * (1.0 / 6227020800.0)))))));
+            S = an.S * ch + an.C * sh;
+            C = an.C * ch + an.S * sh;
+        }
+        return true;
+    }
 
     // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and w' = dw/dmu (w'' is
     // w/a^2); returns the number of transcendental calls. Direct while e^-lnC and e^(m/a) are in
@@ -161,25 +264,15 @@ struct RateStateLaw
         const double z = m * inv_a;
         if (sc.direct && z < 700.0)
         {
-            const double dz = z - an.z;
             int calls = 0;
-            if (std::fabs(dz) <= an.lim)
+            if (!sinh_cosh_near(z, an, S, C))
             {
-                const double t = dz * dz;
-                const double ch = 1.0 + t * (0.5 + t * (1.0 / 24.0 + t * (1.0 / 720.0 + t * (1.0 / 40320.0))));
-                const double sh = dz * (1.0 + t * (1.0 / 6.0 + t * (1.0 / 120.0 + t * (1.0 / 5040.0 + t * (1.0 / 362880.0)))));
-                S = an.S * ch + an.C * sh;
-                C = an.C * ch + an.S * sh;
-            }
-            else
-            {
-                // sinh and cosh from one exponential: expm1 below z = 0.5 (sinh's cancellation),
-                // exp above (em = E - 1 then loses at most coth(0.5) ~ 2 ulp, and exp is the cheaper
-                // call); em/(2E) <= 1/2 first, so no product overflows for z < 700
-                const double em = z < 0.5 ? std::expm1(z) : std::exp(z) - 1.0, inv2E = 0.5 / (em + 1.0);
+                // sinh and cosh from one exponential (z >= 0.5: em = E - 1 loses at most coth(0.5)
+                // ~ 2 ulp); em/(2E) <= 1/2 first, so no product overflows for z < 700
+                const double em = std::exp(z) - 1.0, inv2E = 0.5 / (em + 1.0);
                 S = (em * inv2E) * (em + 2.0);
                 C = S + 2.0 * inv2E;
-                an.z = z; an.S = S; an.C = C; an.lim = 0.25 * z < 0.05 ? 0.25 * z : 0.05;
+                an.z = z; an.S = S; an.C = C; an.lim = 0.2; an.formed = true;
                 calls = 1;
             }
             w = S * sc.eL;
@@ -207,7 +300,7 @@ struct RateStateLaw
     }
 
     // mu, w; S, C = sinh, cosh of mu/a where formed directly (else -1: log space, or no solve)
-    struct Slip { double mu, w, S, C; int iterations, calls; };
+    struct Slip { double mu, w, S, C; int iterations, calls; bool loose; };
 
     // what the solve needs of a contact's step, formed once for both solves (two divisions)
     struct Load
@@ -240,9 +333,13 @@ struct RateStateLaw
     //    accurate; either way Ftr - kdt w = fn mu to ~eps Ftr.
     //  - mu_w = 0 (e^lnC below the double range: B/A >> 1 and a young state): mu is 0 to double
     //    precision and w = w_all.
-    inline Slip solve(const Load & ld, const Scale & sc, const double mu_guess, Anchor & an) const
+    // kappa > 0: the first solve of a contact-step (contact_step()), which may stop early where
+    // step^2 kappa C e^-lnC <= 2e-16 a mu (dc + w tc)^2 (and x = w dt/(dc + w tc) < 1e-3, and
+    // step^2 <= 2e-10 a mu): the Slip is then loose
+    inline Slip solve(const Load & ld, const Scale & sc, const double mu_guess, Anchor & an,
+                      const double kappa = 0.0, const double dt = 0.0) const
     {
-        Slip s = { 0.0, 0.0, -1.0, -1.0, 0, 0 };
+        Slip s = { 0.0, 0.0, -1.0, -1.0, 0, 0, false };
         if (!(ld.Ftr > 0.0)) return s;
         if (frictionless || !(ld.fn > 0.0)) { s.w = ld.w_all; return s; }
         const double Ftr = ld.Ftr, fn = ld.fn, kdt = ld.kdt;
@@ -275,11 +372,24 @@ struct RateStateLaw
             if (mn > hi) mn = hi;
             if (!(mn > 0.0)) mn = 0.0;
             const double step = mn - m;
-            if (step * step <= 2e-16 * a * m || it == 100)
+            const double s2 = step * step, tol = 2e-16 * a * m;
+            bool loose = false;
+            if (kappa > 0.0 && S >= 0.0 && s2 <= 1e6 * tol)
             {
+                const double dw_ = dc + w * tc;
+                loose = w * dt < 1e-3 * dw_ && s2 * kappa * C * sc.eL <= tol * dw_ * dw_;
+            }
+            if (s2 <= tol || loose || it == 100)
+            {
+                s.loose = loose && !(s2 <= tol);
                 s.mu = mn;
                 const double t = step * inv_a;
-                if (S >= 0.0) { s.S = S + t * (C + 0.5 * t * S); s.C = C + t * (S + 0.5 * t * C); }
+                if (S >= 0.0)
+                {
+                    const double t2 = 0.5 * t * t, t3 = t2 * t * (1.0 / 3.0);
+                    s.S = S + t * C + t2 * S + t3 * C;
+                    s.C = C + t * S + t2 * C + t3 * S;
+                }
                 const double wl = w + step * (dw + 0.5 * step * w * inv_a * inv_a);
                 s.w = kdt * wl * (mn + a) < a * Ftr ? wl : (Ftr - fn * mn) * ld.inv_kdt;
                 break;
@@ -310,8 +420,26 @@ struct RateStateLaw
     // contact stays new until it carries a normal force). calls: transcendental calls of the
     // solves and the scales (step() makes none below x = 1e-3, where the campaign's steps are)
     struct Step { double mu, w, theta; int iterations, calls; };
+    // without a carry (tests, one-off calls): a step that starts from nothing carried
     inline Step contact_step(const double theta_old, const double vrel, const double Ftr, const double fn,
                              const double kdt, const double dt, const double F_last) const
+    {
+        double cy[CARRY_N] = { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 };
+        return contact_step(theta_old, vrel, Ftr, fn, kdt, dt, F_last, cy);
+    }
+    // cy: the contact's carry (CARRY_N doubles of its history, above), read and updated.
+    //  - The first solve starts at Chebyshev's step (Newton's with the curvature) from the last
+    //    step's root mu_l, with the sinh and cosh of mu_l/a carried (no series: the root moves by
+    //    ~|dmu| per step, the start is then off by ~|dmu|^3/a^2); else at F_last/fn.
+    //  - Its tolerance: mu1 matters only through theta2 = theta(w1), which moves with w1 by
+    //    |dtheta2/dw| = dt dc (theta_old + tc)/(dc + w tc)^2 (x < 1e-3, to a relative x), so an error
+    //    e1 of mu1 moves mu2 by <= b |dln theta2| = K e1, K = (b/a) dt dc (theta_old + tc) C e^-lnC /
+    //    (theta2 (dc + w tc)^2) (C = cosh(mu/a), dw/dmu = C e^-lnC/a); the first solve may stop at
+    //    an error 1e-16 mu / (4K) (at most 1e-10 mu), kappa below = 4 K (dc + w tc)^2 / C e^-lnC.
+    //    The second step then always runs (from the first root to the root at theta2, which is theta1
+    //    when theta2 = theta1 to 1e-12), to 1e-14 mu as before.
+    ICESHEAR_RS_INLINE Step contact_step(const double theta_old, const double vrel, const double Ftr, const double fn,
+                             const double kdt, const double dt, const double F_last, double * const cy) const
     {
         Step r = { 0.0, 0.0, theta_old, 0, 0 };
         const bool fresh = !(theta_old > 0.0);
@@ -323,50 +451,129 @@ struct RateStateLaw
         }
         const Load ld(Ftr, fn, kdt);
         const double theta1 = fresh ? theta_init(vrel) : step(theta_old, vrel, dt);
-        const Scale sc1 = scale(theta1);
-        Anchor an;
-        Slip sl = solve(ld, sc1, F_last * ld.inv_fn, an);
+        const Scale sc1 = scale_near(theta1, cy, r.calls);
+        Anchor an(cy);
+        double guess = F_last * ld.inv_fn;
+        Slip sl;
+        bool first = false;
+        if (cy[CY_CL] >= 1.0 && sc1.direct)
+        {
+            // Chebyshev's step (Newton's with the curvature h'' = -kdt w/a^2): off by ~|dmu|^3/a^2
+            const double kS = kdt * sc1.eL, m0 = cy[CY_MU], D = fn + kS * cy[CY_CL] * inv_a;
+            const double dN = (Ftr - fn * m0 - kS * cy[CY_SL]) / D;
+            guess = m0 + dN * (1.0 - 0.5 * kS * cy[CY_SL] * inv_a * inv_a * dN / D);
+            // the usual step (sliding or creeping, the iterates within the anchor's reach): solve()'s
+            // iterations, inlined, while they need no exponential and meet none of its bounds (else
+            // solve() from the last iterate, right of the root after any Newton step)
+            const double hi = ld.mu_all < mu_max ? ld.mu_all : mu_max;
+            double m = guess;
+            for (int it = 1; it <= 4 && !fresh && m > 0.0 && m < hi; it++)
+            {
+                double Sg, Cg;
+                if (!sinh_cosh_near(m * inv_a, an, Sg, Cg)) break;
+                const double w = Sg * sc1.eL, dw = Cg * sc1.eL * inv_a;
+                if (!(w <= ld.w_all)) break;
+                double mn = m + (Ftr - fn * m - kdt * w) / (fn + kdt * dw);
+                if (mn > hi) mn = hi;
+                if (!(mn > 0.0)) mn = 0.0;
+                const double step_ = mn - m, s2 = step_ * step_, tol = 2e-16 * a * m;
+                bool loose = false;
+                if (!(s2 <= tol) && s2 <= 1e6 * tol)
+                {
+                    // the first solve's tolerance (above), with kappa theta1 = 4 (b/a) dt dc (theta_old + tc)
+                    const double dw_ = dc + w * tc, kt1 = kappa_c * dt * (theta_old + tc);
+                    loose = w * dt < 1e-3 * dw_ && s2 * kt1 * Cg * sc1.eL <= tol * dw_ * dw_ * theta1;
+                }
+                if (s2 <= tol || loose)
+                {
+                    // sinh, cosh at mn: to t^3 (a loose stop: |t| < 1e-5), t^2 (a strict one: t^2 < 2e-16 z)
+                    const double tt = step_ * inv_a, t2 = 0.5 * tt * tt, t3 = loose ? t2 * tt * (1.0 / 3.0) : 0.0;
+                    sl.mu = mn; sl.loose = loose; sl.iterations = it; sl.calls = 0;
+                    sl.S = Sg + tt * Cg + t2 * Sg + t3 * Cg;
+                    sl.C = Cg + tt * Sg + t2 * Cg + t3 * Sg;
+                    const double wl = w + step_ * (dw + 0.5 * step_ * w * inv_a * inv_a);
+                    sl.w = kdt * wl * (mn + a) < a * Ftr ? wl : (Ftr - fn * mn) * ld.inv_kdt;
+                    if (!(sl.w > 0.0)) sl.w = 0.0;
+                    if (sl.w > ld.w_all) sl.w = ld.w_all;
+                    first = true;
+                    break;
+                }
+                m = guess = mn;
+            }
+        }
+        // (kappa: the first solve's tolerance, above; a fresh contact has no second step)
+        if (!first) sl = solve(ld, sc1, guess, an, fresh ? 0.0 : kappa_c * dt * (theta_old + tc) / theta1, dt);
         r.iterations = sl.iterations;
-        r.calls = sl.calls + 2;
-        double theta = theta1;
+        r.calls += sl.calls;
+        double theta = theta1, S = sl.S, C = sl.C;
         if (!fresh)
         {
             theta = step(theta_old, sl.w, dt);
-            if (std::fabs(theta - theta1) > 1e-12 * theta1)
+            const bool moved = std::fabs(theta - theta1) > 1e-12 * theta1;
+            if (moved || sl.loose)
             {
                 const double w1 = sl.w;
-                const Scale sc2 = rescale(sc1, theta1, theta, r.calls);
-                // the second solve starts at the first root mu1, whose sinh and cosh the first
-                // solve left: h2(mu1) = -kdt w1 (e^-lnC2/e^-lnC1 - 1) is small (|mu2 - mu1| <=
-                // a |lnC2 - lnC1|), so one Newton step, with error <= step^2/(2a), is the root to
-                // 1e-14 mu when step^2 <= 2e-14 a mu1; else the full solve from there
+                const Scale sc2 = moved ? rescale(sc1, theta1, theta, r.calls) : sc1;
+                // the second step starts at the first root mu1, whose sinh and cosh the first
+                // solve left: h2(mu1) = -kdt w1 (e^-lnC2/e^-lnC1 - 1) + h1(mu1) is small (|mu2 - mu1|
+                // <= a |lnC2 - lnC1| + the first solve's error), so one Newton step, with error <=
+                // step^2/(2a), is the root to 1e-14 mu when step^2 <= 2e-14 a mu1; else the full
+                // solve from there
+                // (up to 3 such steps; sinh and cosh below mu/a = 0.5 by their series, above by Taylor
+                // about mu1 to t^4 while |t| = |mu - mu1|/a < 1e-4: relative t^5/120 C/S < 3e-22,
+                // as S/C = tanh >= 0.46 there, to t^2 below |t| = 1e-6)
                 bool done = false;
                 if (sl.S >= 0.0 && sc2.direct && sl.mu < mu_max)
                 {
-                    const double kS = ld.kdt * sc2.eL;
-                    const double d = (Ftr - fn * sl.mu - kS * sl.S) / (fn + kS * sl.C * inv_a);
-                    const double mu2 = sl.mu + d;
-                    if (d * d <= 2e-14 * a * sl.mu && mu2 > 0.0 && mu2 <= ld.mu_all && mu2 <= mu_max)
+                    const double kS = ld.kdt * sc2.eL, mu1 = sl.mu, S1 = sl.S, C1 = sl.C;
+                    double m = mu1, Sm = S1, Cm = C1;
+                    for (int k = 0; k < 3; k++)
                     {
-                        const double t = d * inv_a;
-                        const double w2 = (sl.S + t * (sl.C + 0.5 * t * sl.S)) * sc2.eL;
-                        sl.w = kdt * w2 * (mu2 + a) < a * Ftr ? w2 : (Ftr - fn * mu2) * ld.inv_kdt;
-                        if (!(sl.w > 0.0)) sl.w = 0.0;
-                        if (sl.w > ld.w_all) sl.w = ld.w_all;
-                        sl.mu = mu2;
+                        const double d = (Ftr - fn * m - kS * Sm) / (fn + kS * Cm * inv_a);
+                        const double mu2 = m + d, t = (mu2 - mu1) * inv_a;
+                        if (!(mu2 > 0.0 && mu2 <= ld.mu_all && mu2 <= mu_max)) break;
+                        const double t2 = 0.5 * t * t;
+                        if (mu2 * inv_a < 0.5) sinh_cosh_near(mu2 * inv_a, an, Sm, Cm);
+                        else if (!(std::fabs(t) < 1e-4)) break;
+                        else if (std::fabs(t) < 1e-6)
+                        {
+                            Sm = S1 + t * C1 + t2 * S1;
+                            Cm = C1 + t * S1 + t2 * C1;
+                        }
+                        else
+                        {
+                            const double t3 = t2 * t * (1.0 / 3.0), t4 = 0.25 * t3 * t;
+                            Sm = S1 + t * C1 + t2 * S1 + t3 * C1 + t4 * S1;
+                            Cm = C1 + t * S1 + t2 * C1 + t3 * S1 + t4 * C1;
+                        }
                         r.iterations += 1;
-                        done = true;
+                        const bool conv = d * d <= 2e-14 * a * m;
+                        m = mu2;
+                        if (conv)
+                        {
+                            S = Sm; C = Cm;
+                            const double w2 = S * sc2.eL;
+                            sl.w = kdt * w2 * (mu2 + a) < a * Ftr ? w2 : (Ftr - fn * mu2) * ld.inv_kdt;
+                            if (!(sl.w > 0.0)) sl.w = 0.0;
+                            if (sl.w > ld.w_all) sl.w = ld.w_all;
+                            sl.mu = mu2;
+                            done = true;
+                            break;
+                        }
                     }
                 }
                 if (!done)
                 {
                     sl = solve(ld, sc2, sl.mu, an);
+                    S = sl.S; C = sl.C;
                     r.iterations += sl.iterations;
                     r.calls += sl.calls;
                 }
                 if (sl.w != w1) theta = step(theta_old, sl.w, dt);
             }
         }
+        an.store(cy);
+        cy[CY_MU] = sl.mu; cy[CY_SL] = S; cy[CY_CL] = S >= 0.0 ? C : 0.0;
         r.mu = sl.mu; r.w = sl.w; r.theta = theta;
         return r;
     }
@@ -387,17 +594,14 @@ struct RateStateLaw
     // for x < 1e-3 (every step of the campaign's slip-time law: x <= dt/tc) P by its series
     // (relative error < 5e-17), written with x (dc/v - theta) = dt (dc - v theta)/(dc + v tc),
     // finite at v -> 0
-    inline double step(const double theta, const double v, const double dt) const
+    ICESHEAR_RS_INLINE double step(const double theta, const double v, const double dt) const
     {
-        const double inv_denom = 1.0 / (dc + v * tc);
-        const double x = v * dt * inv_denom;
+        const double dti = dt / (dc + v * tc), x = v * dti;
+        // to x^2 below x = 1e-5 (relative x^3/24 < 5e-17), to x^5 below 1e-3
+        if (x < 1e-5) return theta + (dc - v * theta) * dti * (1.0 + x * (-0.5 + x * (1.0 / 6.0)));
         if (x < 1e-3)
-        {
-            // to x^2 below x = 1e-5 (relative x^3/24 < 5e-17), to x^5 above
-            const double P = x < 1e-5 ? 1.0 + x * (-0.5 + x * (1.0 / 6.0))
-                                      : 1.0 + x * (-0.5 + x * (1.0 / 6.0 + x * (-1.0 / 24.0 + x * (1.0 / 120.0 - x / 720.0))));
-            return theta + (dc - v * theta) * dt * inv_denom * P;
-        }
+            return theta + (dc - v * theta) * dti
+                           * (1.0 + x * (-0.5 + x * (1.0 / 6.0 + x * (-1.0 / 24.0 + x * (1.0 / 120.0 - x / 720.0)))));
         if (x < 1.0) return theta - std::expm1(-x) * (dc / v - theta);
         // the state forgets theta: the sum of two positive parts (theta - (theta - dc/v) cancels)
         const double e = std::exp(-x);

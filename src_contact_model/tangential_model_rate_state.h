@@ -47,7 +47,10 @@
 
    History per contact: shearx/y/z (spring), rs_dampx/y/z (dashpot force of
    the previous step, for its trapezoidal work), rs_theta (state [s]; 0 =
-   new contact, set to the steady state of its first slip speed).
+   new contact, set to the steady state of its first slip speed), rs_espring,
+   and the law's carry rs_lnc ... rs_chl (rate_state_law.h, CY_*; zeros = none):
+   17 values (8 before the carry: a restart written then is refused by
+   LIGGGHTS' history check).
 
    Energies go to Iceshear::ContactTally through the same hooks as
    rate_dependent (friction, paper measure, viscous, elastic_t, wall_work,
@@ -110,6 +113,7 @@ namespace ContactModels
     double v0, dc, tc, law_switch, mu_max, v_init;
     int history_offset;
     int theta_offset;
+    int carry_offset;
     std::vector<Iceshear::RateStateLaw> law;   // per type pair, flattened
     int ntypes;
     Iceshear::ContactTally & tally;
@@ -133,6 +137,12 @@ namespace ContactModels
         // scalars: no sign flip when the pair is seen from the other atom
         theta_offset = hsetup->add_history_value("rs_theta", "0");
         site.espring_offset = hsetup->add_history_value("rs_espring", "0");
+        // the law's carry (RateStateLaw::CY_*): anchors of the state's scale and of sinh/cosh of
+        // mu/a, and the last root, so that a contact-step needs no transcendental call near them
+        static const char * const carry_names[Iceshear::RateStateLaw::CARRY_N] =
+            { "rs_lnc", "rs_el", "rs_ith", "rs_z", "rs_sh", "rs_ch", "rs_mu", "rs_shl", "rs_chl" };
+        carry_offset = hsetup->add_history_value(carry_names[0], "0");
+        for (int k = 1; k < Iceshear::RateStateLaw::CARRY_N; k++) hsetup->add_history_value(carry_names[k], "0");
     }
 
     inline void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -241,7 +251,8 @@ namespace ContactModels
         // Fn -> 0+ limit: mu = 0, w = Ftr/kdt, so |Ft| = 0, the spring keeps gammat/(kt dt + gammat)
         // of its length (backward Euler of spring + dashpot with the slider free) and theta steps
         // at that w (an aged contact stays aged).
-        const Iceshear::RateStateLaw::Step st = rs.contact_step(*theta_h, vrel, Ftr, fn, kdt, dt, Fo_mag);
+        const Iceshear::RateStateLaw::Step st = rs.contact_step(*theta_h, vrel, Ftr, fn, kdt, dt, Fo_mag,
+                                                                           &sidata.contact_history[carry_offset]);
         *theta_h = st.theta;
 
         // the force: Ftr shortened by kdt w along itself, |F| = fn mu (= Ftr - kdt w to round-off,
@@ -287,6 +298,7 @@ namespace ContactModels
         damp_old[0] = damp_old[1] = damp_old[2] = 0.0;
         // the contact is gone: the next one starts fresh
         scdata.contact_history[theta_offset] = 0.0;
+        for (int k = 0; k < Iceshear::RateStateLaw::CARRY_N; k++) scdata.contact_history[carry_offset + k] = 0.0;
         // its spring energy is booked by the tally (close_springs) because no step keeps it
         scdata.contact_history[site.espring_offset] = 0.0;
     }

@@ -15,6 +15,7 @@ Closed forms come from analysis/rate_state.py (written from the equations). Tole
 from __future__ import annotations
 
 import math
+import re
 import shutil
 
 import numpy as np
@@ -218,6 +219,23 @@ def test_state_survives_restart(liggghts, tmp_path):
     assert b["mu"][0] - rs.mu_ss(v2) > 0.05
     theta2 = rs.theta_at(2000 * dx / v2, v2, rs.theta_ss(v1))
     assert b["mu"][0] == pytest.approx(rs.mu(v2, theta2), rel=1e-6)
+
+
+@pytest.mark.engine
+def test_restart_of_another_history_layout_is_refused(liggghts, tmp_path):
+    """A restart whose contact history has another layout is refused with one error that names both
+    counts (engine patch 0007): a loaded sphere pair (tests/decks/separate.in, pair 1) written with
+    tangential rate_dependent and read with rate_state, which keeps 20 values per contact with evp.
+    A rate_state run's checkpoint from before the law's carry (11 values) is refused the same way
+    (docs/commands/tangential_model_rate_state.md, History and restarts)."""
+    deck = DECKS / "separate.in"
+    run_deck(deck, tmp_path, {"tangential": "rate_dependent", "pair": 1, "stage": 1})
+    with pytest.raises(RuntimeError) as err:
+        run_deck(deck, tmp_path, {"tangential": "rate_state", "pair": 1, "stage": 2})
+    m = re.search(r"saved simulation state used different contact history model \((\d+) history values per "
+                  r"contact in the restart, (\d+) in this run's models\) - can not restart", str(err.value))
+    assert m, str(err.value)
+    assert int(m.group(2)) == 20 and int(m.group(1)) != 20
 
 
 # ---------------------------------------------------------------------------------------

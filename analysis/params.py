@@ -251,7 +251,9 @@ PARAMS: list[Param] = [
           "(ours), stock `history` (uses mu_slow)", allowed="a combination we build",
           config="engine.tangential_model", decks=BOTH, value=lambda c: c.config["engine"]["tangential_model"],
           pack="match", resume=True),
-    Param("energy", "1", "–", "shear: `fix contact/energy` (our engine) or none (energy columns 0)",
+    Param("energy", "1", "–", "shear: `fix contact/energy budget yes histogram yes` (our engine; the energy "
+          "columns and `histogram.csv`) or none (energy columns 0; our sub-models then book nothing, as in "
+          "the packing)",
           check=(("0", "no fix contact/energy"), ("1", "fix contact/energy")), config="engine.energy",
           decks=BOTH, value=lambda c: int(bool(c.config["engine"]["energy"])), resume=True),
     Param("integrator", "planar", "–", "rigid-body integrator of the blocks and the lid: `planar` = "
@@ -347,7 +349,7 @@ PARAMS: list[Param] = [
           "(and t ≥ t_consol)", check="gt0", config="numerics.ke_block", decks=BOTH,
           value=_opt_num("numerics", "ke_block")),
     Param("hist_pairs", "yes", "–", "`fix contact/energy ... pairs`: also the block-pair histogram "
-          "`histogram_pairs.csv`",
+          "`histogram_pairs.csv` (with energy 1; `no`: its grouping of the contacts is not computed)",
           check=(("yes", "also the block-pair histogram"), ("no", "sphere contacts only"))),
     Param("hist_fmin", "1e-3", "N", "`fix contact/energy ... fbins`: lower force bound of both histograms "
           "(the engine's default; the scaling configurations shift the bins, [scaling.md](scaling.md))",

@@ -26,11 +26,15 @@
    iceshear: per-run energy tally of our contact sub-models.
 
    One ContactTally per LAMMPS instance. The sub-models (normal evp,
-   tangential rate_dependent) add to it inside the force loop; fix
-   contact/energy configures the histograms, resets the "stored now" sums
-   before every force evaluation, reduces over MPI ranks, writes files and
-   restarts. Without the fix the scalar totals still accumulate (cheap) and
-   no histogram is binned.
+   tangential rate_dependent / rate_state) add to it inside the force loop;
+   fix contact/energy switches on what its line asks for (budget_on: the
+   scalar books; hist_on: the contact histogram; pairs_on: the interaction
+   histogram), resets the "stored now" sums before every force evaluation,
+   reduces over MPI ranks, writes files and restarts. Without the fix every
+   switch is off and the sub-models book nothing: what a run does not ask
+   for is not computed. The contact history the books read back (dashpot
+   forces of the last step, evp's last elastic force) is kept regardless,
+   so a fix defined later books the same as one defined from the start.
 
    Index 0 = particle-particle contacts, 1 = particle-wall contacts.
 
@@ -47,6 +51,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdint.h>
 #include <vector>
 #ifdef NONSPHERICAL_ACTIVE_FLAG
@@ -57,8 +62,9 @@ namespace LAMMPS_NS { class LAMMPS; }
 
 namespace Iceshear {
 
-// log10 from the exponent bits plus a polynomial in the mantissa: ~10x cheaper than std::log10 in
-// the force loop; its accuracy is stated in docs/commands/fix_contact_energy.md.
+// log10 from the exponent bits plus a polynomial in the mantissa; its accuracy is stated in
+// docs/commands/fix_contact_energy.md. It defines the histograms' bins (LogBins::reference), but
+// the binning itself uses LogBins' threshold table and evaluates no log.
 inline double fast_log10(double x)
 {
     union { double d; uint64_t u; } b;
@@ -100,6 +106,80 @@ inline double contact_weight(bool is_wall, int j, int nlocal, double area_ratio,
     return w;
 }
 
+// The log bins of one histogram axis: 0 = underflow (and x <= 0, NaN), 1..n the interior bins,
+// n+1 = overflow. reference() is the definition (fast_log10 against the edges, as 31ea499
+// binned); operator() gives the same bin for every double from a table: thr[k-1] is
+// the least double whose reference bin is >= k (found once by bisection over the bit patterns
+// of the positive doubles, which sort as integers), and a double's bin is the number of
+// thresholds <= it. base[e] counts the thresholds below the octave of biased exponent e, and at
+// most K thresholds fall in one octave (K = 4 for 10 bins per decade), so a bin costs an
+// exponent extraction and K compares. This needs reference() to be non-decreasing in x, which
+// tests/cpp/test_contact_bins.cpp checks around every edge (the only place it could fail).
+struct LogBins
+{
+    int n;
+    double lo, inv_d;           // log10 of the lower edge, 1 / bin width in decades
+    int K;
+    std::vector<int> base;      // 2048 biased exponents
+    std::vector<double> thr;    // n+1 thresholds, then K NaN (compare false) as padding
+
+    LogBins() : n(0), lo(0), inv_d(0), K(0) {}
+
+    static inline int reference(double x, double lo, double inv_d, int n)
+    {
+        if (!(x > 0.0)) return 0;
+        const double u = (fast_log10(x) - lo) * inv_d;
+        if (u < 0.0) return 0;
+        if (u >= n) return n + 1;
+        return 1 + (int)u;
+    }
+    int reference(double x) const { return reference(x, lo, inv_d, n); }
+
+    static inline uint64_t bits(double x) { uint64_t u; std::memcpy(&u, &x, sizeof u); return u; }
+    static inline double from_bits(uint64_t u) { double x; std::memcpy(&x, &u, sizeof x); return x; }
+
+    void configure(double lo_, double inv_d_, int n_)
+    {
+        n = n_; lo = lo_; inv_d = inv_d_;
+        const uint64_t INF = 0x7ff0000000000000ULL;
+        thr.assign(n + 1, 0.0);
+        std::vector<int> count(2048, 0);
+        for (int k = 1; k <= n + 1; k++)
+        {
+            // reference(+0) = 0 < k <= n+1 = reference(+inf)
+            uint64_t a = 0, b = INF;
+            while (b - a > 1)
+            {
+                const uint64_t m = a + (b - a) / 2;
+                if (reference(from_bits(m)) >= k) b = m; else a = m;
+            }
+            thr[k-1] = from_bits(b);
+            count[(int)(b >> 52)]++;
+        }
+        base.assign(2048, 0);
+        K = 0;
+        for (int e = 0, below = 0; e < 2048; e++)
+        {
+            base[e] = below;
+            below += count[e];
+            K = std::max(K, count[e]);
+        }
+        // at least 4 of padding: the common case (<= 4 per octave) compares 4, unrolled
+        thr.resize(n + 1 + std::max(K, 4), std::numeric_limits<double>::quiet_NaN());
+    }
+
+    inline int operator()(double x) const
+    {
+        if (!(x > 0.0)) return 0;
+        const int b = base[(int)(bits(x) >> 52)];
+        const double * const t = &thr[b];
+        if (K <= 4) return b + (x >= t[0]) + (x >= t[1]) + (x >= t[2]) + (x >= t[3]);
+        int c = 0;
+        for (int j = 0; j < K; j++) c += (x >= t[j]);
+        return b + c;
+    }
+};
+
 struct ContactTally
 {
     enum { PP = 0, PW = 1 };
@@ -140,6 +220,8 @@ struct ContactTally
     double e_t_upd[2], e_t_kept[2], e_t_last[2];
     bool have_last;
 
+    // what the fix asks for (all off without it)
+    bool budget_on;             // the scalar books above (friction ... elastic_t, counts)
     // histograms over (log10 v, log10 |Ft|) per kind
     bool hist_on;
     bool pairs_on;
@@ -147,6 +229,7 @@ struct ContactTally
     double lv0, lv1, lf0, lf1;  // log10 ranges (F in the output unit: N, or N/m with a thickness)
     double inv_dlv, inv_dlf;
     double lf0_N;               // lf0 in log10 N: lf0 + log10(thickness), used for binning
+    LogBins vbin, fbin;         // v and |Ft| [N] axes
     double dt;                  // time step [s] (set by the fix every step)
     std::vector<double> hist[2];    // C_N per bin
     std::vector<double> ihist[2];   // I_N per bin
@@ -156,7 +239,7 @@ struct ContactTally
     const int *body;
     const int *tag;
 
-    ContactTally() : hist_on(false), pairs_on(false), nv(0), nf(0), lv0(0), lv1(0), lf0(0), lf1(0),
+    ContactTally() : budget_on(false), hist_on(false), pairs_on(false), nv(0), nf(0), lv0(0), lv1(0), lf0(0), lf1(0),
                      inv_dlv(0), inv_dlf(0), lf0_N(0), dt(0), body(0), tag(0), npacc(0), hmask(0)
     { reset(); }
 
@@ -196,9 +279,10 @@ struct ContactTally
         have_last = true;
     }
 
-    // fmin/fmax in the output unit; thickness > 0 makes it N/m (binning |Ft| / thickness)
+    // fmin/fmax in the output unit; thickness > 0 makes it N/m (binning |Ft| / thickness);
+    // contacts / pairs: which of the two histograms to keep
     void configure_histogram(double vmin, double vmax, int nv_, double fmin, double fmax, int nf_,
-                             bool pairs, double thickness)
+                             bool contacts, bool pairs, double thickness)
     {
         nv = nv_; nf = nf_;
         lv0 = std::log10(vmin); lv1 = std::log10(vmax);
@@ -206,38 +290,28 @@ struct ContactTally
         lf0_N = lf0 + (thickness > 0.0 ? std::log10(thickness) : 0.0);
         inv_dlv = nv / (lv1 - lv0);
         inv_dlf = nf / (lf1 - lf0);
+        vbin.configure(lv0, inv_dlv, nv);
+        fbin.configure(lf0_N, inv_dlf, nf);
         for (int k = 0; k < 2; k++)
         {
-            hist[k].assign(C_N*nbins(), 0.0);
+            hist[k].assign(contacts ? C_N*nbins() : 0, 0.0);
             ihist[k].assign(pairs ? I_N*nbins() : 0, 0.0);
         }
-        hist_on = true;
+        hist_on = contacts;
         pairs_on = pairs;
         if (pairs && hidx.empty()) resize_index(1024);
     }
 
     size_t nbins() const { return (size_t)(nv+2)*(nf+2); }
 
-    // bin index with 0 = underflow, n+1 = overflow
-    static inline int bin_of(double x, double lo, double inv_d, int n)
-    {
-        if (!(x > 0.0)) return 0;
-        const double u = (fast_log10(x) - lo) * inv_d;
-        if (u < 0.0) return 0;
-        if (u >= n) return n + 1;
-        return 1 + (int)u;
-    }
-
     inline size_t bin_index(double v, double ft) const
     {
-        const int iv = bin_of(v, lv0, inv_dlv, nv);
-        const int jf = bin_of(ft, lf0_N, inv_dlf, nf);
-        return (size_t)iv*(nf+2) + jf;
+        return (size_t)vbin(v)*(nf+2) + fbin(ft);
     }
 
     // Contacts are queued in the force loop and binned in flush() (end of every step, and before
     // any output): the force loop only appends, and the binning loop, free of the contact
-    // computation's dependencies, runs several contacts' logs and scatter-adds in parallel.
+    // computation's dependencies, runs several contacts' bin look-ups and scatter-adds in parallel.
     struct Event { double v, ft, e_paper, e_friction, slip; };
     std::vector<Event> queue[2];
 
@@ -535,35 +609,49 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
     const bool sliding = cs.sliding;
     const double e_friction = cs.e_friction;
     // energy tally: "stored now" on force evaluations of the run (computeflag: not in a pass of
-    // compute pair/gran/local), the cumulative books only on real steps
+    // compute pair/gran/local), the cumulative books only on real steps; each part only if the
+    // fix asks for it (ContactTally: budget_on, hist_on, pairs_on)
     if (sidata.computeflag)
     {
+        const bool budget = tally.budget_on;
         double wa;
         const double w = contact_weight(sidata.is_wall, sidata.j, nlocal, sidata.area_ratio, wa);
         const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-        const double e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
-        tally.elastic_t[kind] += wa * e_spring;
+        double e_spring = 0.0;
+        if (budget)
+        {
+            e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
+            tally.elastic_t[kind] += wa * e_spring;
+        }
         if (update_history)
         {
-            double & e_slot = sidata.contact_history[site.espring_offset];
-            tally.e_t_kept[kind] += wa * e_slot;
-            tally.e_t_upd[kind] += wa * e_spring;
-            e_slot = e_spring;
+            if (budget)
+            {
+                double & e_slot = sidata.contact_history[site.espring_offset];
+                tally.e_t_kept[kind] += wa * e_slot;
+                tally.e_t_upd[kind] += wa * e_spring;
+                e_slot = e_spring;
+            }
             // |Ft| is the Coulomb limit when sliding (no dashpot then)
             const double Ftmag = sliding ? cs.Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
             double * const damp_old = &sidata.contact_history[site.damp_offset];
-            // trapezoidal work of the dashpot over the displacement vdamp dt
-            const double e_viscous = -0.5 * ((damp_old[0] + cs.Fdamp[0]) * cs.vdamp[0] +
-                                             (damp_old[1] + cs.Fdamp[1]) * cs.vdamp[1] +
-                                             (damp_old[2] + cs.Fdamp[2]) * cs.vdamp[2]) * dt;
-            damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
             const double vrel = cs.vrel;
             const double e_paper = Ftmag * vrel * dt;
-            tally.friction[kind] += wa * e_friction;
-            tally.paper[kind] += wa * e_paper;
-            tally.viscous[kind] += wa * e_viscous;
-            tally.contact_steps += w;
-            if (sliding) { tally.slip_events += w; tally.n_sliding += w; tally.paper_slip[kind] += wa * e_paper; }
+            if (budget)
+            {
+                // trapezoidal work of the dashpot over the displacement vdamp dt
+                const double e_viscous = -0.5 * ((damp_old[0] + cs.Fdamp[0]) * cs.vdamp[0] +
+                                                 (damp_old[1] + cs.Fdamp[1]) * cs.vdamp[1] +
+                                                 (damp_old[2] + cs.Fdamp[2]) * cs.vdamp[2]) * dt;
+                tally.friction[kind] += wa * e_friction;
+                tally.paper[kind] += wa * e_paper;
+                tally.viscous[kind] += wa * e_viscous;
+                tally.contact_steps += w;
+                if (sliding) { tally.slip_events += w; tally.n_sliding += w; tally.paper_slip[kind] += wa * e_paper; }
+            }
+            // the last dashpot force is history whether booked or not (a fix defined later books
+            // its first step's dashpot work as one defined from the start)
+            damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
             tally.bin(kind, vrel, Ftmag * area, wa * e_paper, wa * e_friction, sliding);
             if (tally.pairs_on)
             {
@@ -632,7 +720,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
         i_forces.delta_torque[1] += torque_i[1] * area_ratio;
         i_forces.delta_torque[2] += torque_i[2] * area_ratio;
         // work done by the wall on the particle this step (normal + tangential force so far)
-        if (update_history && sidata.v_j)
+        if (update_history && sidata.v_j && tally.budget_on)
             tally.wall_work += (i_forces.delta_F[0]*sidata.v_j[0] + i_forces.delta_F[1]*sidata.v_j[1] +
                                 i_forces.delta_F[2]*sidata.v_j[2]) * dt;
     }

@@ -49,8 +49,10 @@ using namespace FixConst;
 enum { NSCALAR = 24 };
 // 2: measures of a bin interleaved; 3: stick/slip split of the paper measure, interaction
 // histogram, thickness; 4: the springs held at the last step (e_t_last), so that contacts which end
-// in the first step after a restart are booked (3 is still read, without them)
-static const int RESTART_VERSION = 4;
+// in the first step after a restart are booked (3 is still read, without them); 5: the budget and
+// histogram switches (the contact histogram is stored only with `histogram yes`; 3 and 4 are read
+// as budget yes, histogram yes)
+static const int RESTART_VERSION = 5;
 enum { NTOT = 18 };   // cumulative totals in a restart
 
 FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
@@ -58,8 +60,8 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
   tally(Iceshear::ContactTally::of(lmp)),
   every(0), path("contact_energy_histogram.csv"),
   vmin(1e-9), vmax(1.0), fmin(1e-3), fmax(1e4), nv(90), nf(70),
-  pairs(false), thickness(0.0), fix_ms(NULL),
-  reduced(NSCALAR, 0.0)
+  budget(true), contacts(true), pairs(false), thickness(0.0), fix_ms(NULL),
+  reduced(NSCALAR, 0.0), reduced_valid(false), in_step(false)
 {
   // one account per run: the tally is one per LAMMPS instance, so a second fix would book every
   // ended spring twice and reset the first's totals
@@ -72,16 +74,19 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, buf);
     }
 
+  bool every_given = false, file_given = false;
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "every") == 0) {
       if (iarg+2 > narg) error->all(FLERR, "fix contact/energy: 'every' needs a value (steps >= 0)");
       every = force->inumeric(FLERR, arg[iarg+1]);
       if (every < 0) error->all(FLERR, "fix contact/energy: 'every' must be >= 0 steps (0 = end of run only)");
+      every_given = every > 0;
       iarg += 2;
     } else if (strcmp(arg[iarg], "file") == 0) {
       if (iarg+2 > narg) error->all(FLERR, "fix contact/energy: 'file' needs a path");
       path = arg[iarg+1];
+      file_given = true;
       iarg += 2;
     } else if (strcmp(arg[iarg], "vbins") == 0 || strcmp(arg[iarg], "fbins") == 0) {
       const bool isv = arg[iarg][0] == 'v';
@@ -98,10 +103,17 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
       }
       if (isv) { vmin = lo; vmax = hi; nv = n; } else { fmin = lo; fmax = hi; nf = n; }
       iarg += 4;
-    } else if (strcmp(arg[iarg], "pairs") == 0) {
-      if (iarg+2 > narg || (strcmp(arg[iarg+1], "yes") != 0 && strcmp(arg[iarg+1], "no") != 0))
-        error->all(FLERR, "fix contact/energy: 'pairs' needs yes or no");
-      pairs = strcmp(arg[iarg+1], "yes") == 0;
+    } else if (strcmp(arg[iarg], "pairs") == 0 || strcmp(arg[iarg], "budget") == 0 ||
+               strcmp(arg[iarg], "histogram") == 0) {
+      if (iarg+2 > narg || (strcmp(arg[iarg+1], "yes") != 0 && strcmp(arg[iarg+1], "no") != 0)) {
+        char buf[128];
+        snprintf(buf, sizeof(buf), "fix contact/energy: '%s' needs yes or no", arg[iarg]);
+        error->all(FLERR, buf);
+      }
+      const bool on = strcmp(arg[iarg+1], "yes") == 0;
+      if (arg[iarg][0] == 'p') pairs = on;
+      else if (arg[iarg][0] == 'b') budget = on;
+      else contacts = on;
       iarg += 2;
     } else if (strcmp(arg[iarg], "pairfile") == 0) {
       if (iarg+2 > narg) error->all(FLERR, "fix contact/energy: 'pairfile' needs a path");
@@ -120,7 +132,7 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
     } else {
       char buf[256];
       snprintf(buf, sizeof(buf), "fix contact/energy: unknown keyword '%s' "
-               "(allowed: every, file, vbins, fbins, pairs, pairfile, thickness)", arg[iarg]);
+               "(allowed: budget, histogram, pairs, every, file, vbins, fbins, pairfile, thickness)", arg[iarg]);
       error->all(FLERR, buf);
     }
   }
@@ -130,8 +142,15 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
     if (n >= 4 && path.compare(n-4, 4, ".csv") == 0) pairpath = path.substr(0, n-4) + "_pairs.csv";
     else pairpath = path + "_pairs.csv";
   }
-  if (pairs && pairpath == path)
+  if (pairs && pairpath == path && contacts)
     error->all(FLERR, "fix contact/energy: 'pairfile' must differ from 'file'");
+  // what is not asked for is not computed; a keyword that only serves it is a mistake in the deck
+  if (file_given && !contacts)
+    error->all(FLERR, "fix contact/energy: 'file' names the contact histogram, which 'histogram no' turns off "
+               "(drop 'file', or give 'histogram yes')");
+  if (every_given && !contacts && !pairs)
+    error->all(FLERR, "fix contact/energy: 'every' writes the histograms, and 'histogram no' with 'pairs no' "
+               "keeps none (drop 'every', or ask for a histogram)");
 
   vector_flag = 1;
   size_vector = NSCALAR;
@@ -140,13 +159,15 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
 
   // a new fix starts a new account (a restart overwrites it in restart())
-  tally.configure_histogram(vmin, vmax, nv, fmin, fmax, nf, pairs, thickness);
+  tally.configure_histogram(vmin, vmax, nv, fmin, fmax, nf, contacts, pairs, thickness);
+  tally.budget_on = budget;
   tally.reset();
 }
 
 FixContactEnergy::~FixContactEnergy()
 {
   tally.flush();
+  tally.budget_on = false;
   tally.hist_on = false;
   tally.pairs_on = false;
   tally.body = NULL;
@@ -187,14 +208,25 @@ void FixContactEnergy::refresh_atom_pointers(bool setup)
   tally.body = fix_ms ? static_cast<const int*>(fix_ms->extract("body", l1, l2)) : NULL;
 }
 
-// "stored now" sums are rebuilt by every force evaluation
-void FixContactEnergy::setup_pre_force(int) { tally.begin_step(); refresh_atom_pointers(true); }
-void FixContactEnergy::pre_force(int) { tally.begin_step(); refresh_atom_pointers(false); }
+// "stored now" sums are rebuilt by every force evaluation. From here to this fix's end_of_step the
+// sub-models (pair and wall fixes) add to the tally, so compute_vector() reduces afresh on every
+// call (in_step); the set-up step too, whose readers may run between the fixes' setup().
+void FixContactEnergy::setup_pre_force(int)
+{
+  tally.begin_step(); refresh_atom_pointers(true);
+  in_step = true; reduced_valid = false;
+}
+void FixContactEnergy::pre_force(int)
+{
+  tally.begin_step(); refresh_atom_pointers(false);
+  in_step = true; reduced_valid = false;
+}
 
 void FixContactEnergy::end_of_step()
 {
-  tally.close_springs();
+  if (budget) tally.close_springs();
   tally.flush();
+  in_step = false; reduced_valid = false;
   if (every > 0 && update->ntimestep % every == 0) write_histogram();
 }
 
@@ -216,9 +248,28 @@ void FixContactEnergy::reduce_scalars()
   MPI_Allreduce(local, &reduced[0], NSCALAR, MPI_DOUBLE, MPI_SUM, world);
 }
 
+// k = 0-based index into the global vector: 0..17 the budget, 18..23 the interactions
+static const char *const VECTOR_NAMES[NSCALAR] = {
+  "friction_pp", "friction_pw", "paper_pp", "paper_pw", "viscous", "plastic", "elastic_n", "elastic_t",
+  "wall_work", "contacts_pp", "contacts_pw", "sliding", "plastic_now", "slip_events", "plastic_events",
+  "contact_steps", "paper_slip_pp", "paper_slip_pw", "ipaper_pp", "ipaper_pw", "ipaper_slip_pp",
+  "ipaper_slip_pw", "interactions", "interaction_steps" };
+
 double FixContactEnergy::compute_vector(int i)
 {
-  reduce_scalars();
+  if ((i < 18 && !budget) || (i >= 18 && !pairs)) {
+    char buf[256];
+    snprintf(buf, sizeof(buf), "fix contact/energy: f_%s[%d] (%s) is not computed: this fix was given '%s no' "
+             "(give '%s yes' to book it)", id, i+1, VECTOR_NAMES[i], i < 18 ? "budget" : "pairs",
+             i < 18 ? "budget" : "pairs");
+    error->all(FLERR, buf);
+  }
+  // one MPI reduction per output step, not one per element read (a deck reads several): the
+  // reduction stays valid until the tally can change again (the next force evaluation)
+  if (in_step || !reduced_valid) {
+    reduce_scalars();
+    reduced_valid = !in_step;
+  }
   return reduced[i];
 }
 
@@ -233,7 +284,7 @@ static double edge(double lo, double hi, int n, int k)
 void FixContactEnergy::write_histogram()
 {
   tally.flush();
-  write_file(path, tally.hist, Iceshear::ContactTally::C_N, false);
+  if (contacts) write_file(path, tally.hist, Iceshear::ContactTally::C_N, false);
   if (pairs) write_file(pairpath, tally.ihist, Iceshear::ContactTally::I_N, true);
 }
 
@@ -289,6 +340,7 @@ void FixContactEnergy::write_restart(FILE *fp)
   buf.push_back(vmin); buf.push_back(vmax); buf.push_back(nv);
   buf.push_back(fmin); buf.push_back(fmax); buf.push_back(nf);
   buf.push_back(pairs ? 1.0 : 0.0); buf.push_back(thickness);
+  buf.push_back(contacts ? 1.0 : 0.0); buf.push_back(budget ? 1.0 : 0.0);
   double loc[NTOT] = { tally.friction[0], tally.friction[1], tally.paper[0], tally.paper[1],
                        tally.viscous[0], tally.viscous[1], tally.plastic[0], tally.plastic[1],
                        tally.wall_work, tally.slip_events, tally.plastic_events, tally.contact_steps,
@@ -301,8 +353,9 @@ void FixContactEnergy::write_restart(FILE *fp)
   for (int i = 0; i < NTOT; i++) buf.push_back(glob[i]);
   buf.push_back(is_g);
   const std::vector<double> *hs[2] = { tally.hist, tally.ihist };
-  for (int set = 0; set < (pairs ? 2 : 1); set++)
+  for (int set = 0; set < 2; set++)
     for (int k = 0; k < 2; k++) {
+      if (set == 0 ? !contacts : !pairs) continue;
       const std::vector<double> &h = hs[set][k];
       std::vector<double> s(h.size(), 0.0);
       MPI_Allreduce(const_cast<double*>(&h[0]), &s[0], (int)h.size(), MPI_DOUBLE, MPI_SUM, world);
@@ -325,19 +378,24 @@ void FixContactEnergy::restart(char *raw)
 {
   double *b = (double *) raw;
   const int version = (int)b[0];
-  if (version != RESTART_VERSION && version != 3)
+  reduced_valid = false;
+  if (version != RESTART_VERSION && version != 4 && version != 3)
     error->all(FLERR, "fix contact/energy: restart file written by another version of this fix");
+  // versions 3 and 4 always kept the budget and the contact histogram
+  const bool r_contacts = version >= 5 ? b[9] != 0.0 : true;
+  const bool r_budget = version >= 5 ? b[10] != 0.0 : true;
   if (b[1] != vmin || b[2] != vmax || (int)b[3] != nv || b[4] != fmin || b[5] != fmax || (int)b[6] != nf
-      || (b[7] != 0.0) != pairs || b[8] != thickness) {
+      || (b[7] != 0.0) != pairs || b[8] != thickness || r_contacts != contacts || r_budget != budget) {
     char buf[512];
-    snprintf(buf, sizeof(buf), "fix contact/energy: the restart was written with vbins %g %g %d fbins %g %g %d "
-             "pairs %s thickness %g; use the same settings to continue its histograms",
+    snprintf(buf, sizeof(buf), "fix contact/energy: the restart was written with budget %s histogram %s "
+             "vbins %g %g %d fbins %g %g %d pairs %s thickness %g; use the same settings to continue its books",
+             r_budget ? "yes" : "no", r_contacts ? "yes" : "no",
              b[1], b[2], (int)b[3], b[4], b[5], (int)b[6], b[7] != 0.0 ? "yes" : "no", b[8]);
     error->all(FLERR, buf);
   }
   // totals live on rank 0 only, so sums over ranks stay right
   const double m = comm->me == 0 ? 1.0 : 0.0;
-  double *s = b + 9;
+  double *s = b + (version >= 5 ? 11 : 9);
   tally.friction[0] = m*s[0];   tally.friction[1] = m*s[1];
   tally.paper[0] = m*s[2];      tally.paper[1] = m*s[3];
   tally.viscous[0] = m*s[4];    tally.viscous[1] = m*s[5];
@@ -352,8 +410,9 @@ void FixContactEnergy::restart(char *raw)
   tally.interaction_steps = m*s[18];
   double *h = s + NTOT + 1;
   std::vector<double> *hs[2] = { tally.hist, tally.ihist };
-  for (int set = 0; set < (pairs ? 2 : 1); set++)
+  for (int set = 0; set < 2; set++)
     for (int k = 0; k < 2; k++) {
+      if (set == 0 ? !contacts : !pairs) continue;
       std::vector<double> &dst = hs[set][k];
       for (size_t i = 0; i < dst.size(); i++) dst[i] = m*h[i];
       h += dst.size();

@@ -27,11 +27,13 @@
    of the evp / rate_dependent contact sub-models.
 
    fix ID group contact/energy keyword value ...
+     budget yes|no           the energy books, global vector 1-18 (default yes)
+     histogram yes|no        the contact histogram, file PATH (default yes)
+     pairs yes|no            the block-pair interaction histogram and vector 19-24 (default no)
      every N                 write the histogram file every N steps (default 0: end of run only)
      file PATH               histogram file (CSV; default contact_energy_histogram.csv)
      vbins VMIN VMAX NV      log10 bins of slip rate [m/s] (default 1e-9 1 90)
      fbins FMIN FMAX NF      log10 bins of |Ft| [N, or N/m with thickness] (default 1e-3 1e4 70)
-     pairs yes|no            also the block-pair interaction histogram (default no)
      pairfile PATH           its file (default: PATH of `file` with _pairs before .csv; implies pairs yes)
      thickness T             histograms per metre of thickness T [m]: F in N/m, energies in J/m
 
@@ -80,10 +82,12 @@ class FixContactEnergy : public Fix {
   std::string path, pairpath;
   double vmin, vmax, fmin, fmax;
   int nv, nf;
-  bool pairs;
+  bool budget, contacts, pairs; // what the run asks for: books, contact histogram, pair histogram
   double thickness;             // 0: histograms in N and J
   class FixMultisphere *fix_ms;
   std::vector<double> reduced;   // MPI-summed copy of the scalars
+  bool reduced_valid;           // reduced holds the tally as it is (no force evaluation since)
+  bool in_step;                 // between pre_force and end_of_step: the tally is changing
 
   void reduce_scalars();
   void write_histogram();

@@ -227,25 +227,34 @@ namespace ContactModels
 
       double wa;
       const double w = Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa);
+      // the books only if fix contact/energy asks for them (budget); delta_p[1], [2] (last
+      // elastic and dashpot force) are history whether booked or not
+      const bool budget = tally.budget_on;
       if (update_history)
       {
         if (yielding)
         {
-          // mean force of the step times the plastic increment (Fe_trial - Fp)/kn:
-          // trapezoidal work, as for the tangential slip
-          const double Fe_old = delta_p[1];
-          tally.plastic[kind] += wa * (Fe_old + Fp) * (Fe_trial - Fp) * c.half_inv_kn;
+          if (budget)
+          {
+            // mean force of the step times the plastic increment (Fe_trial - Fp)/kn:
+            // trapezoidal work, as for the tangential slip
+            const double Fe_old = delta_p[1];
+            tally.plastic[kind] += wa * (Fe_old + Fp) * (Fe_trial - Fp) * c.half_inv_kn;
+          }
           *delta_p = deltan - Fp / kn;
-          tally.plastic_events += w;
-          tally.n_plastic += w;
+          if (budget)
+          {
+            tally.plastic_events += w;
+            tally.n_plastic += w;
+          }
         }
         // trapezoidal work of the dashpot over this step's overlap increment -vn dt
-        tally.viscous[kind] += -wa * 0.5 * (delta_p[2] + Fd_eff) * sidata.vn * update->dt;
+        if (budget) tally.viscous[kind] += -wa * 0.5 * (delta_p[2] + Fd_eff) * sidata.vn * update->dt;
         delta_p[1] = Fe;
         delta_p[2] = Fd_eff;
       }
       // "stored now": not again in a pass of compute pair/gran/local (computeflag 0)
-      if (sidata.computeflag)
+      if (sidata.computeflag && budget)
       {
         tally.elastic_n[kind] += wa * Fe * Fe * c.half_inv_kn;
         tally.n_contacts[kind] += w;

@@ -108,7 +108,7 @@ namespace ContactModels
         // a moment doing work: count it as a loss (else it vanishes from the books)
         if (update_history)
         {
-          if (hist[0] > 0.0)
+          if (hist[0] > 0.0 && tally.budget_on)
           {
             double wa0;
             Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa0);
@@ -134,13 +134,18 @@ namespace ContactModels
 
       double wa;
       Iceshear::contact_weight(sidata.is_wall, sidata.j, atom->nlocal, sidata.area_ratio, wa);
-      tally.elastic_n[kind] += wa * E;
+      // the books only if fix contact/energy asks for them; hist[] is kept regardless
+      const bool budget = tally.budget_on;
+      if (budget) tally.elastic_n[kind] += wa * E;
       if (update_history)
       {
         // work of the moment on the bodies over the step (trapezoidal, as evp), less the change
         // of the stored energy: dashpot and lift-off losses
-        const double work_in = -0.5 * (hist[1] + M) * wz * update->dt;
-        tally.viscous[kind] += wa * (-work_in - (E - hist[0]));
+        if (budget)
+        {
+          const double work_in = -0.5 * (hist[1] + M) * wz * update->dt;
+          tally.viscous[kind] += wa * (-work_in - (E - hist[0]));
+        }
         hist[0] = E;
         hist[1] = M;
       }

@@ -8,6 +8,7 @@ Where time integration enters, the tolerance is derived from the step (stated at
 
 from __future__ import annotations
 
+import io
 import math
 from pathlib import Path
 
@@ -377,6 +378,81 @@ def test_books_across_a_restart_equal_a_straight_run(liggghts, tmp_path, tangent
     assert load["ce[8]"][-1] > 1e-8, "the spring was not loaded: the deck no longer tests this"
     for col in ("ce[1]", "ce[2]", "ce[5]", "ce[7]", "ce[8]"):
         assert abs(resumed[col][-1] - after[col][-1]) <= 1e-12 * put_in, col
+
+
+# ---------------------------------------------------------------------------------------
+# what a run does not ask for is not computed (fix contact/energy budget / histogram / pairs)
+# ---------------------------------------------------------------------------------------
+def _separate_with(tmp_path, fixline: str, thermo: str | None = None) -> Path:
+    """separate.in with its fix contact/energy line (and optionally its thermo_style) replaced."""
+    text = SEPARATE.read_text()
+    old = "fix ce all contact/energy histogram no   # the tests read the books (f_ce) only"
+    assert old in text, "separate.in's fix line changed: update this test"
+    text = text.replace(old, fixline)
+    if thermo is not None:
+        text = text.replace("thermo_style custom step f_ce[1] f_ce[2] f_ce[5] f_ce[7] f_ce[8]", thermo)
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    deck = tmp_path / "deck.in"
+    deck.write_text(text)
+    return deck
+
+
+@pytest.mark.engine
+def test_an_opted_out_histogram_is_not_written(liggghts, tmp_path):
+    """`histogram no` keeps the contact histogram off (no bins queued, no file); the default keeps
+    it, `pairs yes` alone writes only the pair file; the books are the same in all three."""
+    books = {}
+    for name, line in (("default", "fix ce all contact/energy"),
+                       ("off", "fix ce all contact/energy histogram no"),
+                       ("pairs", "fix ce all contact/energy histogram no pairs yes pairfile pairs.csv")):
+        d = tmp_path / name
+        books[name] = thermo_blocks(run_deck(_separate_with(d, line), d, {"nload": 50}))
+        assert (d / "contact_energy_histogram.csv").exists() == (name == "default"), name
+        assert (d / "pairs.csv").exists() == (name == "pairs"), name
+    for name in ("off", "pairs"):
+        for blk, ref in zip(books[name], books["default"]):
+            for col in ref:
+                assert np.array_equal(blk[col], ref[col]), (name, col)
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("fixline, thermo, message", [
+    ("fix ce all contact/energy budget no", None,
+     "fix contact/energy: f_ce[1] (friction_pp) is not computed: this fix was given 'budget no' (give 'budget yes' to book it)"),
+    ("fix ce all contact/energy", "thermo_style custom step f_ce[19]",
+     "fix contact/energy: f_ce[19] (ipaper_pp) is not computed: this fix was given 'pairs no' (give 'pairs yes' to book it)"),
+    ("fix ce all contact/energy histogram no file h.csv", None,
+     "fix contact/energy: 'file' names the contact histogram, which 'histogram no' turns off"),
+    ("fix ce all contact/energy histogram no every 10", None,
+     "fix contact/energy: 'every' writes the histograms, and 'histogram no' with 'pairs no' keeps none"),
+    ("fix ce all contact/energy budget maybe", None, "fix contact/energy: 'budget' needs yes or no"),
+])
+def test_asking_for_an_opted_out_quantity_is_one_clear_error(liggghts, tmp_path, fixline, thermo, message):
+    with pytest.raises(RuntimeError) as err:
+        run_deck(_separate_with(tmp_path, fixline, thermo), tmp_path, {"nload": 10})
+    assert message in str(err.value)
+
+
+@pytest.mark.engine
+def test_budget_no_runs_when_nothing_reads_the_books(liggghts, tmp_path):
+    """`budget no` with a histogram: the run goes, and the histogram holds what it holds with the
+    budget on (the bins do not depend on the scalar books)."""
+    th = "thermo_style custom step"
+    h = {}
+    for name, line in (("on", "fix ce all contact/energy file h.csv"),
+                       ("off", "fix ce all contact/energy budget no file h.csv")):
+        d = tmp_path / name
+        run_deck(_separate_with(d, line, th), d, {"nload": 50, "pair": 1})
+        h[name] = (d / "h.csv").read_bytes()
+    assert h["on"] == h["off"]
+    assert pd.read_csv(io.BytesIO(h["on"]))["e_paper"].sum() > 0.0, "nothing binned: the deck no longer tests this"
+
+
+# ---------------------------------------------------------------------------------------
+# C++ unit test of the histogram binning: every double in the bin of 31ea499's log10 binning
+# ---------------------------------------------------------------------------------------
+def test_contact_bins_cpp_unit(tmp_path):
+    run_cpp_unit("test_contact_bins.cpp", tmp_path)
 
 
 @pytest.mark.engine

@@ -108,22 +108,24 @@ inline double contact_weight(bool is_wall, int j, int nlocal, double area_ratio,
 
 // The log bins of one histogram axis: 0 = underflow (and x <= 0, NaN), 1..n the interior bins,
 // n+1 = overflow. reference() is the definition (fast_log10 against the edges, as 31ea499
-// binned); operator() gives the same bin for every double from a table: thr[k-1] is
-// the least double whose reference bin is >= k (found once by bisection over the bit patterns
-// of the positive doubles, which sort as integers), and a double's bin is the number of
-// thresholds <= it. base[e] counts the thresholds below the octave of biased exponent e, and at
-// most K thresholds fall in one octave (K = 4 for 10 bins per decade), so a bin costs an
-// exponent extraction and K compares. This needs reference() to be non-decreasing in x, which
+// binned); operator() gives the same bin for every double from a table: thr[k-1] is the least
+// double whose reference bin is >= k (found once by bisection over the bit patterns of the
+// positive doubles, which sort as integers), and a double's bin is the number of thresholds <= it.
+// The positive doubles are cut into cells by their top bits (exponent and the first `mbits`
+// mantissa bits, each cell an interval); base[cell] counts the thresholds below the cell and at
+// most K fall in one cell, so a bin costs a shift, a load and K compares. mbits is the fewest
+// (<= 4) that give K = 1: 2 for 10 bins per decade (a quarter octave, a factor <= 1.25, is
+// narrower than a bin, 10^0.1 = 1.26). This needs reference() to be non-decreasing in x, which
 // tests/cpp/test_contact_bins.cpp checks around every edge (the only place it could fail).
 struct LogBins
 {
     int n;
     double lo, inv_d;           // log10 of the lower edge, 1 / bin width in decades
-    int K;
-    std::vector<int> base;      // 2048 biased exponents
-    std::vector<double> thr;    // n+1 thresholds, then K NaN (compare false) as padding
+    int mbits, shift, K;        // mantissa bits of a cell, 52 - mbits, thresholds per cell at most
+    std::vector<int> base;      // one per cell: 2048 << mbits
+    std::vector<double> thr;    // n+1 thresholds, then >= 4 NaN (compare false) as padding
 
-    LogBins() : n(0), lo(0), inv_d(0), K(0) {}
+    LogBins() : n(0), lo(0), inv_d(0), mbits(0), shift(52), K(0) {}
 
     static inline int reference(double x, double lo, double inv_d, int n)
     {
@@ -143,7 +145,6 @@ struct LogBins
         n = n_; lo = lo_; inv_d = inv_d_;
         const uint64_t INF = 0x7ff0000000000000ULL;
         thr.assign(n + 1, 0.0);
-        std::vector<int> count(2048, 0);
         for (int k = 1; k <= n + 1; k++)
         {
             // reference(+0) = 0 < k <= n+1 = reference(+inf)
@@ -154,29 +155,36 @@ struct LogBins
                 if (reference(from_bits(m)) >= k) b = m; else a = m;
             }
             thr[k-1] = from_bits(b);
-            count[(int)(b >> 52)]++;
         }
-        base.assign(2048, 0);
-        K = 0;
-        for (int e = 0, below = 0; e < 2048; e++)
+        for (mbits = 0; ; mbits++)
         {
-            base[e] = below;
-            below += count[e];
-            K = std::max(K, count[e]);
+            shift = 52 - mbits;
+            const size_t ncell = (size_t)2048 << mbits;
+            std::vector<int> count(ncell, 0);
+            for (int k = 0; k <= n; k++) count[(size_t)(bits(thr[k]) >> shift)]++;
+            base.assign(ncell, 0);
+            K = 0;
+            int below = 0;
+            for (size_t c = 0; c < ncell; c++)
+            {
+                base[c] = below;
+                below += count[c];
+                K = std::max(K, count[c]);
+            }
+            if (K <= 1 || mbits == 4) break;
         }
-        // at least 4 of padding: the common case (<= 4 per octave) compares 4, unrolled
         thr.resize(n + 1 + std::max(K, 4), std::numeric_limits<double>::quiet_NaN());
     }
 
     inline int operator()(double x) const
     {
         if (!(x > 0.0)) return 0;
-        const int b = base[(int)(bits(x) >> 52)];
+        const int b = base[(size_t)(bits(x) >> shift)];
         const double * const t = &thr[b];
+        if (K <= 1) return b + (x >= t[0]);
         if (K <= 4) return b + (x >= t[0]) + (x >= t[1]) + (x >= t[2]) + (x >= t[3]);
-        int c = 0;
-        for (int j = 0; j < K; j++) c += (x >= t[j]);
-        return b + c;
+        // very fine bins (> 4 per sixteenth of an octave): the cell's thresholds by bisection
+        return b + (int)(std::upper_bound(t, &thr[std::min(b + K, n + 1)], x) - t);
     }
 };
 
@@ -611,34 +619,26 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
     // energy tally: "stored now" on force evaluations of the run (computeflag: not in a pass of
     // compute pair/gran/local), the cumulative books only on real steps; each part only if the
     // fix asks for it (ContactTally: budget_on, hist_on, pairs_on)
-    if (sidata.computeflag)
+    if (sidata.computeflag && (tally.budget_on || tally.hist_on || tally.pairs_on))
     {
-        const bool budget = tally.budget_on;
         double wa;
         const double w = contact_weight(sidata.is_wall, sidata.j, nlocal, sidata.area_ratio, wa);
         const double area = sidata.is_wall ? sidata.area_ratio : 1.0;
-        double e_spring = 0.0;
-        if (budget)
+        // |Ft| is the Coulomb limit when sliding (no dashpot then)
+        const double Ftmag = sliding ? cs.Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
+        const double vrel = cs.vrel;
+        const double e_paper = Ftmag * vrel * dt;
+        const double * const damp_old = &sidata.contact_history[site.damp_offset];
+        if (tally.budget_on)
         {
-            e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
+            const double e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
             tally.elastic_t[kind] += wa * e_spring;
-        }
-        if (update_history)
-        {
-            if (budget)
+            if (update_history)
             {
                 double & e_slot = sidata.contact_history[site.espring_offset];
                 tally.e_t_kept[kind] += wa * e_slot;
                 tally.e_t_upd[kind] += wa * e_spring;
                 e_slot = e_spring;
-            }
-            // |Ft| is the Coulomb limit when sliding (no dashpot then)
-            const double Ftmag = sliding ? cs.Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
-            double * const damp_old = &sidata.contact_history[site.damp_offset];
-            const double vrel = cs.vrel;
-            const double e_paper = Ftmag * vrel * dt;
-            if (budget)
-            {
                 // trapezoidal work of the dashpot over the displacement vdamp dt
                 const double e_viscous = -0.5 * ((damp_old[0] + cs.Fdamp[0]) * cs.vdamp[0] +
                                                  (damp_old[1] + cs.Fdamp[1]) * cs.vdamp[1] +
@@ -649,9 +649,9 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
                 tally.contact_steps += w;
                 if (sliding) { tally.slip_events += w; tally.n_sliding += w; tally.paper_slip[kind] += wa * e_paper; }
             }
-            // the last dashpot force is history whether booked or not (a fix defined later books
-            // its first step's dashpot work as one defined from the start)
-            damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
+        }
+        if (update_history)
+        {
             tally.bin(kind, vrel, Ftmag * area, wa * e_paper, wa * e_friction, sliding);
             if (tally.pairs_on)
             {
@@ -670,6 +670,14 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
                                        Ftmag, sliding, e_friction);
             }
         }
+    }
+
+    // the last dashpot force is history whether booked or not (rate_state's force reads it, and a
+    // fix defined later books its first step as one defined from the start)
+    if (sidata.computeflag && update_history)
+    {
+        double * const damp_old = &sidata.contact_history[site.damp_offset];
+        damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
     }
 
     // forces & torques

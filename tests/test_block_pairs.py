@@ -172,12 +172,17 @@ def test_stick_phase_is_stick_and_sliding_is_slip(liggghts, tmp_path):
 # ---------------------------------------------------------------------------------------
 def test_pairs_off_changes_nothing_but_the_pair_file(liggghts, tmp_path):
     on = run(tmp_path / "on", mode="wall", v=2e-3, n=4)
-    off = run(tmp_path / "off", mode="wall", v=2e-3, n=4, fixkw="pairs no")
+    off = run(tmp_path / "off", mode="wall", v=2e-3, n=4, fixkw="pairs no", pcols=0)
     assert off["p_slide"] is None and off["p_stick"] is None
     assert not list((tmp_path / "off").glob("*_pairs.csv"))
     pd.testing.assert_frame_equal(on["c_slide"], off["c_slide"])
     pd.testing.assert_frame_equal(on["c_stick"], off["c_stick"])
-    assert last(off["slide"], 20) == 0.0 and last(off["slide"], 24) == 0.0
+    for k in (1, 2, 3, 4, 10, 11, 12, 17, 18):
+        assert np.array_equal(on["slide"][f"ce[{k}]"], off["slide"][f"ce[{k}]"]), k
+    # the interaction totals are not computed with pairs no: reading one is an error
+    with pytest.raises(RuntimeError) as err:
+        run(tmp_path / "ask", mode="wall", v=2e-3, n=4, fixkw="pairs no")
+    assert "f_ce[19] (ipaper_pp) is not computed: this fix was given 'pairs no'" in str(err.value)
 
 
 def test_thickness_gives_per_metre_histograms(liggghts, tmp_path):

@@ -26,7 +26,7 @@
 // table fix contact/energy bins with) against the binning of main 31ea499, copied here verbatim
 // (fast_log10 and ContactTally::bin_of as they were): every double must land in the same bin.
 // Checked, for the bins the decks and the scaling configurations use and some odd ones:
-//   - every edge's threshold, the doubles within +-65536 ulps of it, and the old binning's
+//   - every edge's threshold, the doubles within +-65536 ulps of it (2048 for 7131 bins), and the old binning's
 //     monotonicity there (the table assumes it; away from an edge the old u = (log10 x - lo)/d
 //     is farther than its rounding error from an integer, so only the edges can break it);
 //   - the nominal decimal edges (10^(lo + k d) as doubles) and their neighbours;
@@ -79,8 +79,9 @@ struct Axis
     int n;
     Iceshear::LogBins bins;
     long checked;
-    Axis(const char *nm, double vmin, double vmax, int n_, double thickness = 0.0)
-        : name(nm), n(n_), checked(0)
+    int64_t window;     // ulps either side of each edge
+    Axis(const char *nm, double vmin, double vmax, int n_, double thickness = 0.0, int64_t window_ = 65536)
+        : name(nm), n(n_), checked(0), window(window_)
     {
         const double l0 = std::log10(vmin), l1 = std::log10(vmax);
         lo = l0 + (thickness > 0.0 ? std::log10(thickness) : 0.0);
@@ -126,7 +127,7 @@ static void test_axis(Axis &a)
         if (!std::isfinite(t)) continue;
         const uint64_t tb = bits(t);
         int prev = -1;
-        for (int64_t d = -65536; d <= 65536; d++)
+        for (int64_t d = -a.window; d <= a.window; d++)
         {
             const uint64_t xb = tb + d;
             if ((int64_t)xb <= 0 || xb >= 0x7ff0000000000000ULL) continue;
@@ -138,9 +139,9 @@ static void test_axis(Axis &a)
         }
     }
     char what[200];
-    std::snprintf(what, sizeof what, "%s: old binning monotone within 65536 ulps of every edge", a.name);
+    std::snprintf(what, sizeof what, "%s: old binning monotone within %lld ulps of every edge", a.name, (long long)a.window);
     check(mono, what);
-    std::snprintf(what, sizeof what, "%s: every edge +-65536 ulps in the same bin", a.name);
+    std::snprintf(what, sizeof what, "%s: every edge +-%lld ulps in the same bin", a.name, (long long)a.window);
     check(ok, what);
 
     // the nominal decimal edges and their neighbours
@@ -178,8 +179,8 @@ static void test_axis(Axis &a)
     }
     std::snprintf(what, sizeof what, "%s: 4e6 random doubles in the same bin", a.name);
     check(ok, what);
-    std::printf("%s: %d bins, %d thresholds per octave at most, %ld doubles compared\n", a.name, a.n, a.bins.K,
-                a.checked);
+    std::printf("%s: %d bins, cells of %d mantissa bits, %d thresholds per cell at most, %ld doubles compared\n",
+                a.name, a.n, a.bins.mbits, a.bins.K, a.checked);
 }
 
 int main()
@@ -196,6 +197,8 @@ int main()
         Axis("v 1e-12 10 13", 1e-12, 10.0, 13),
         Axis("v 3e-7 2.5 7", 3e-7, 2.5, 7),
         Axis("F 1e-3 1e4 700", 1e-3, 1e4, 700),
+        Axis("F 8.11 16.55 7131 (tests/test_block_pairs.py's fine bins)", 8.112693095065458, 16.551516452552548, 7131,
+             0.0, 2048),
         Axis("v 1e-300 1e300 1", 1e-300, 1e300, 1),
     };
     for (size_t i = 0; i < sizeof axes / sizeof axes[0]; i++) test_axis(axes[i]);

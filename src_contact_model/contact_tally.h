@@ -230,6 +230,7 @@ struct ContactTally
 
     // what the fix asks for (all off without it)
     bool budget_on;             // the scalar books above (friction ... elastic_t, counts)
+    bool any_on;                // budget_on || hist_on || pairs_on: one test per contact when all off
     // histograms over (log10 v, log10 |Ft|) per kind
     bool hist_on;
     bool pairs_on;
@@ -247,7 +248,7 @@ struct ContactTally
     const int *body;
     const int *tag;
 
-    ContactTally() : budget_on(false), hist_on(false), pairs_on(false), nv(0), nf(0), lv0(0), lv1(0), lf0(0), lf1(0),
+    ContactTally() : budget_on(false), any_on(false), hist_on(false), pairs_on(false), nv(0), nf(0), lv0(0), lv1(0), lf0(0), lf1(0),
                      inv_dlv(0), inv_dlf(0), lf0_N(0), dt(0), body(0), tag(0), npacc(0), hmask(0)
     { reset(); }
 
@@ -305,12 +306,17 @@ struct ContactTally
             hist[k].assign(contacts ? C_N*nbins() : 0, 0.0);
             ihist[k].assign(pairs ? I_N*nbins() : 0, 0.0);
         }
-        hist_on = contacts;
-        pairs_on = pairs;
+        switches(budget_on, contacts, pairs);
         if (pairs && hidx.empty()) resize_index(1024);
     }
 
     size_t nbins() const { return (size_t)(nv+2)*(nf+2); }
+
+    void switches(bool budget, bool contacts, bool pairs)
+    {
+        budget_on = budget; hist_on = contacts; pairs_on = pairs;
+        any_on = budget || contacts || pairs;
+    }
 
     inline size_t bin_index(double v, double ft) const
     {
@@ -619,7 +625,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
     // energy tally: "stored now" on force evaluations of the run (computeflag: not in a pass of
     // compute pair/gran/local), the cumulative books only on real steps; each part only if the
     // fix asks for it (ContactTally: budget_on, hist_on, pairs_on)
-    if (sidata.computeflag && (tally.budget_on || tally.hist_on || tally.pairs_on))
+    if (sidata.computeflag && tally.any_on)
     {
         double wa;
         const double w = contact_weight(sidata.is_wall, sidata.j, nlocal, sidata.area_ratio, wa);
@@ -628,7 +634,7 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
         const double Ftmag = sliding ? cs.Ft_friction : sqrt(Ft1*Ft1 + Ft2*Ft2 + Ft3*Ft3);
         const double vrel = cs.vrel;
         const double e_paper = Ftmag * vrel * dt;
-        const double * const damp_old = &sidata.contact_history[site.damp_offset];
+        double * const damp_old = &sidata.contact_history[site.damp_offset];
         if (tally.budget_on)
         {
             const double e_spring = kt > 0.0 ? 0.5 * cs.Ft_spring * cs.Ft_spring / kt : 0.0;   // kt = 0: no spring (stock models allow it)
@@ -652,6 +658,9 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
         }
         if (update_history)
         {
+            // the last dashpot force is history whether booked or not (rate_state's force reads
+            // it, and a fix defined later books its first step as one defined from the start)
+            damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
             tally.bin(kind, vrel, Ftmag * area, wa * e_paper, wa * e_friction, sliding);
             if (tally.pairs_on)
             {
@@ -671,11 +680,9 @@ inline void tally_and_apply_tangential(ContactTally &tally, SurfacesIntersectDat
             }
         }
     }
-
-    // the last dashpot force is history whether booked or not (rate_state's force reads it, and a
-    // fix defined later books its first step as one defined from the start)
-    if (sidata.computeflag && update_history)
+    else if (sidata.computeflag && update_history)
     {
+        // no books asked for: only the history above
         double * const damp_old = &sidata.contact_history[site.damp_offset];
         damp_old[0] = cs.Fdamp[0]; damp_old[1] = cs.Fdamp[1]; damp_old[2] = cs.Fdamp[2];
     }

@@ -160,16 +160,14 @@ FixContactEnergy::FixContactEnergy(LAMMPS *lmp, int narg, char **arg) :
 
   // a new fix starts a new account (a restart overwrites it in restart())
   tally.configure_histogram(vmin, vmax, nv, fmin, fmax, nf, contacts, pairs, thickness);
-  tally.budget_on = budget;
+  tally.switches(budget, contacts, pairs);
   tally.reset();
 }
 
 FixContactEnergy::~FixContactEnergy()
 {
   tally.flush();
-  tally.budget_on = false;
-  tally.hist_on = false;
-  tally.pairs_on = false;
+  tally.switches(false, false, false);
   tally.body = NULL;
   tally.tag = NULL;
 }

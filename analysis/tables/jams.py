@@ -185,10 +185,10 @@ def jam_summary(rundir: str | Path) -> tuple[dict, pd.DataFrame]:
 
     rundir = Path(rundir)
     work_terms, stored_terms, _, _ = budget_terms(read_timeseries(rundir / "timeseries.csv"))
-    if "elastic" not in stored_terms or not work_terms:
-        raise ValueError(f"{rundir}/timeseries.csv: no elastic energy or no work column (a run with energy 1)")
-    stored = float(stored_terms["elastic"][-1])
-    work = float(sum(w[-1] for w in work_terms.values()))       # the books' work in, as the budget sums it
+    # a run without the books (energy 0) has no stored energy to judge: its places are still told
+    books = "elastic" in stored_terms and bool(work_terms)
+    stored = float(stored_terms["elastic"][-1]) if books else math.nan
+    work = float(sum(w[-1] for w in work_terms.values())) if books else math.nan   # as the budget sums it
     g = run_geometry(rundir)
     spheres = read_dump_snapshots(rundir / "dump" / "shear_final.dump")[-1][1]
     places = stored_by_place(rundir, kn=g["kn"], kt=g["kt"], y_split=g["y_split"], band=g["band"],
@@ -198,5 +198,5 @@ def jam_summary(rundir: str | Path) -> tuple[dict, pd.DataFrame]:
     out = {"stored_end": stored, "work": work, "stored_share": stored_share(stored, work),
            "jammed": is_jammed(stored, work), "place": None if top is None else top["place"],
            "place_share": math.nan if top is None else float(top["share"]),
-           "proxy_over_books": float(places["energy"].sum()) / stored if stored > 0 else math.nan}
+           "proxy_over_books": float(places["energy"].sum()) / stored if books and stored > 0 else math.nan}
     return out, places

@@ -207,10 +207,8 @@ struct RateStateLaw
         return s;
     }
 
-    // sinh and cosh of mu/a at the last point where they were formed from an exponential: near it
-    // (|dz| <= lim = min(0.05, z/4): no cancellation) sinh and cosh of z + dz follow by the addition
-    // theorem with series of sinh dz, cosh dz to dz^9 / 9! (relative 3e-20), so the Newton steps
-    // after the first and the state's second solve cost no transcendental call
+    // sinh and cosh of mu/a at z_a >= 0.5, where they were formed from an exponential (a contact's
+    // carry, or this step): within lim = 0.2 of it sinh_cosh_near() gets them by the addition theorem
     struct Anchor
     {
         double z, S, C, lim;
@@ -222,9 +220,6 @@ struct RateStateLaw
         void store(double * const cy) const { if (formed) { cy[CY_Z] = z; cy[CY_S] = S; cy[CY_C] = C; } }
     };
 
-    // the law's (uncapped) slip speed w = sinh(mu/a) e^-lnC at mu = m and w' = dw/dmu (w'' is
-    // w/a^2); returns the number of transcendental calls. Direct while e^-lnC and e^(m/a) are in
-    // double range, else in log space (a < ~mu/700 or lnC beyond +-690: rare states)
     // sinh and cosh of z in [0, 700) without an exponential where that can be done to round-off:
     // below z = 0.5 sinh by its series (to z^15, relative z^16/17! < 5e-20), above within 0.2 of the
     // anchor by the addition theorem with series of sinh dz, cosh dz (to dz^13, dz^12: relative

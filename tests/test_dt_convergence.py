@@ -237,3 +237,15 @@ def test_ci_study_end_to_end(tmp_path):
     diffs = [m["comparisons"]["0.5"]["difference"] for m in big["metrics"] if m["name"].startswith("mean shear force")]
     assert all(np.isfinite(diffs)) and any(d != 0 for d in diffs)
     assert "## Cost" in md and len(out["cost"]) == len(cfg["seeds"]) * (1 + 2 * len(cfg["cases"]))
+
+
+def test_the_verdict_sentence_claims_nothing_that_no_metric_tested():
+    """With one seed no metric has a seed scatter: the report must not read 'independent of the time step'
+    (it did: 0 of 34 within, all untestable, and the sentence still claimed convergence)."""
+    none = {"within": 0, "beyond": [], "untestable": ["mean shear force [N/m], mu0.1"]}
+    assert "nothing is shown" in D.convergence_sentence("small", "5e-06", "0.5", none)
+    assert "independent" not in D.convergence_sentence("small", "5e-06", "0.5", none)
+    some = {"within": 3, "beyond": [], "untestable": []}
+    assert "independent of the time step" in D.convergence_sentence("small", "5e-06", "0.5", some)
+    moved = {"within": 3, "beyond": ["sawtooth index, mu0.1"], "untestable": []}
+    assert "**beyond**" in D.convergence_sentence("small", "5e-06", "0.5", moved)

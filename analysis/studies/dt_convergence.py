@@ -174,6 +174,20 @@ def study(runs_by_factor: dict[str, pd.DataFrame], factors: list[float], config:
 
 
 # ----------------------------------------------------------------------------- report
+def convergence_sentence(size: str, dt: str, lab: str, t: dict) -> str:
+    """What a size's verdict tally says: beyond (some metric moves by more than the seed scatter), none
+    testable (no seed scatter: fewer than 2 seeds, so nothing is shown either way), or independent to
+    within the scatter (every testable metric within; the untestable ones are named above)."""
+    if t["beyond"]:
+        return (f"So at dt = {dt} s the metrics above marked **beyond** depend on the time step by more than the "
+                "seed-to-seed spread: halving it moves them further than another specimen does.")
+    if not t["within"]:
+        return (f"So nothing is shown about dt = {dt} s for {size} blocks: no metric has a seed scatter to be "
+                "judged against (it needs at least 2 seeds); the changes above are single specimens'.")
+    return (f"So at dt = {dt} s the findings' metrics of {size} blocks that can be tested are independent of the "
+            f"time step to within their seed scatter (dt × {lab} moves none of them by more).")
+
+
 def level_cell(lv: dict | None) -> str:
     if not lv:
         return "n/a"
@@ -243,10 +257,7 @@ def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame |
             L += [f"**Verdict, dt × {lab} against dt × {base}:** {t['within']} of {n} metrics within the seed "
                   "scatter" + (f"; beyond it: {', '.join(t['beyond'])}" if t["beyond"] else "")
                   + (f"; cannot be tested: {', '.join(t['untestable'])}" if t["untestable"] else "") + ".", "",
-                  (f"So at dt = {number(dts[base])} s the findings' metrics of {size} blocks are independent of the time "
-                   f"step to within their seed scatter (dt × {lab} moves none of them by more)." if not t["beyond"] else
-                   f"So at dt = {number(dts[base])} s the metrics above marked **beyond** depend on the time step by more "
-                   f"than the seed-to-seed spread: halving it moves them further than another specimen does."), ""]
+                  convergence_sentence(size, number(dts[base]), lab, t), ""]
         groups = list(dict.fromkeys(m["group"] for m in r["metrics"]))
         for grp in groups:
             rows = []

@@ -96,25 +96,27 @@ def collect(results: Path, label: str) -> pd.DataFrame:
     return df
 
 
-def paired_differences(g: pd.DataFrame, metric: str) -> pd.Series | None:
-    """after - before per seed when every seed of the case was sheared from the same packing in both trees
-    (the ``same_packing`` column) and has the metric in both; else None."""
+def paired_table(g: pd.DataFrame, metric: str) -> pd.DataFrame | None:
+    """The metric per seed (rows) and tree (columns before, after) when every seed of the case was sheared
+    from the same packing in both trees (the ``same_packing`` column) and has the metric in both; else None."""
     if "same_packing" not in g or not g["same_packing"].all():
         return None
     w = g.pivot_table(index="seed", columns="tree", values=metric, aggfunc="first")
     if not {"before", "after"} <= set(w.columns) or w.isna().any().any() or len(w) < 2:
         return None
-    return (w["after"] - w["before"]).astype(float)
+    return w.astype(float)
+
+
+def paired_differences(g: pd.DataFrame, metric: str) -> pd.Series | None:
+    """after - before per seed of paired runs (paired_table); else None."""
+    w = paired_table(g, metric)
+    return None if w is None else w["after"] - w["before"]
 
 
 def paired_log_ratios(g: pd.DataFrame, metric: str) -> pd.Series | None:
     """ln(after / before) per seed of paired runs whose metric is > 0 in both trees; else None."""
-    if paired_differences(g, metric) is None:
-        return None
-    w = g.pivot_table(index="seed", columns="tree", values=metric, aggfunc="first").astype(float)
-    if (w <= 0).any().any():
-        return None
-    return np.log(w["after"] / w["before"])
+    w = paired_table(g, metric)
+    return None if w is None or (w <= 0).any().any() else np.log(w["after"] / w["before"])
 
 
 def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
@@ -131,7 +133,7 @@ def case_table(df: pd.DataFrame, metric: str) -> pd.DataFrame:
         pairs = paired_differences(g, metric)
         ratio, ratio_se = float("nan"), float("nan")
         if pairs is not None:       # the same packings: the seeds' own differences carry the scatter
-            se = pairs.std(ddof=1) / math.sqrt(len(pairs)) if len(pairs) > 1 else float("nan")
+            se = pairs.std(ddof=1) / math.sqrt(len(pairs))
             lr = paired_log_ratios(g, metric)
             if lr is not None:      # the typical factor a seed moves by (geometric mean) and its s.e. in log
                 ratio, ratio_se = math.exp(lr.mean()), lr.std(ddof=1) / math.sqrt(len(lr))

@@ -633,8 +633,25 @@ void FixMultispherePlanar::calc_force(bool setupflag)
     for (int ib = 0; ib < nbody; ib++)
     {
       double *fc = fcm[ib];
-      double fx = fc[0], fy = fc[1], fz = fc[2];
+      double fz = fc[2];
       double tz = torquecm[ib][2];
+#ifdef __SSE2__
+      // (fx, fy) and (dx, dy) of a sphere in the two lanes of one register: the same IEEE
+      // operations per lane in the scalar loop's order (below), so the same bits
+      __m128d fxy = _mm_loadu_pd(fc);
+      const __m128d xc = _mm_loadu_pd(xcm[ib]);
+      for (int k = first[ib]; k < first[ib+1]; k++)
+      {
+        const int i3 = 3*atoms[k];
+        const __m128d f01 = _mm_loadu_pd(&f[i3]);
+        fxy = _mm_add_pd(fxy,f01);
+        fz += f[i3+2];
+        const __m128d p = _mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(&x[i3]),xc),_mm_shuffle_pd(f01,f01,1)); // dx f1, dy f0
+        tz += _mm_cvtsd_f64(_mm_sub_sd(p,_mm_unpackhi_pd(p,p))) + torque[i3+2];
+      }
+      _mm_storeu_pd(fc,fxy);
+#else
+      double fx = fc[0], fy = fc[1];
       const double xc0 = xcm[ib][0], xc1 = xcm[ib][1];
       for (int k = first[ib]; k < first[ib+1]; k++)
       {
@@ -647,7 +664,9 @@ void FixMultispherePlanar::calc_force(bool setupflag)
         const double dy = x[i3+1] - xc1;
         tz += dx*f1 - dy*f0 + torque[i3+2];
       }
-      fc[0] = fx; fc[1] = fy; fc[2] = fz;
+      fc[0] = fx; fc[1] = fy;
+#endif
+      fc[2] = fz;
       torquecm[ib][2] = tz;
     }
   }
@@ -717,6 +736,31 @@ void FixMultispherePlanar::set_planar()
       xc0 = xcm[ib][0]; xc1 = xcm[ib][1]; xc2 = xcm[ib][2];
       ez2 = ez[ib][2];
     }
+#ifdef __SSE2__
+    // (x, y) of a sphere in the two lanes of one register: r = ex d0 + ey d1 as (ex0, ex1) d0 +
+    // (ey0, ey1) d1, v = (-(wz r1), wz r0) + vcm; per lane the scalar loop's operations (below) in
+    // its order, so the same bits with a third of the arithmetic instructions
+    const __m128d vex = _mm_setr_pd(ex0,ex1), vey = _mm_setr_pd(ey0,ey1);
+    const __m128d vvc = _mm_setr_pd(vc0,vc1), vxc = _mm_setr_pd(xc0,xc1);
+    const __m128d vwz = _mm_set1_pd(wz), neg_lo = _mm_setr_pd(-0.0,0.0), zero = _mm_setzero_pd();
+    for (int k = first[ib]; k < first[ib+1]; k++)
+    {
+      const int i = atoms[k];
+      const int i3 = 3*i;
+      const __m128d r = _mm_add_pd(_mm_mul_pd(vex,_mm_load1_pd(&d[i3])),_mm_mul_pd(vey,_mm_load1_pd(&d[i3+1])));
+      _mm_storeu_pd(&v[i3],_mm_add_pd(_mm_xor_pd(_mm_mul_pd(vwz,_mm_shuffle_pd(r,r,1)),neg_lo),vvc));
+      v[i3+2] = vc2;
+      if (POSITIONS)
+      {
+        _mm_storeu_pd(&x[i3],_mm_add_pd(r,vxc));
+        const double r2 = ez2*d[i3+2];
+        x[i3+2] = r2 + xc2;
+      }
+      _mm_storeu_pd(&omega_one[i3],zero);
+      omega_one[i3+2] = wz;
+      if (POSITIONS && quat_one) vectorCopy4D(quat[ib],quat_one[i]);
+    }
+#else
     for (int k = first[ib]; k < first[ib+1]; k++)
     {
       const int i = atoms[k];
@@ -743,5 +787,6 @@ void FixMultispherePlanar::set_planar()
 
       if (POSITIONS && quat_one) vectorCopy4D(quat[ib],quat_one[i]);
     }
+#endif
   }
 }

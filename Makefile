@@ -1,6 +1,9 @@
 # iceshear — see README.md. `bash tools/setup.sh <target>` installs everything first;
 # these targets assume that was done once.
 CORES ?= 2
+# pytest workers of `make test` (pytest-xdist; --dist loadscope keeps a module's tests and fixtures on
+# one worker, so a module's engine runs are made once): the engine tiers are single-process runs
+TEST_JOBS ?= $(CORES)
 PY := .venv/bin/python
 
 .PHONY: engine engine-superquadric deck-interface test test-fast test-engine test-slurm campaign ci-campaign bench profile clean-results
@@ -14,8 +17,8 @@ engine-superquadric: ## the second build for flat-faced superquadric blocks: bin
 deck-interface:    ## write the generated blocks of inputs/lib/vars.in, checks.in, checks.sh, docs/decks.md from analysis/setup/deck_registry.py
 	$(PY) tools/make_deck_interface.py
 
-test: engine engine-superquadric  ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py)
-	$(PY) -m pytest -q tests
+test: engine engine-superquadric  ## the full test suite: unit + engine + slow + campaign + slurm tiers (tests/conftest.py), TEST_JOBS workers
+	$(PY) -m pytest -q -n $(TEST_JOBS) --dist loadscope tests
 
 test-fast:         ## unit tests only (seconds; no engine, slow, campaign or slurm tier, no engine build)
 	$(PY) -m pytest -q -m "not engine and not slow and not campaign and not slurm" tests

@@ -26,6 +26,19 @@ def pytest_configure(config):
     config.stash[MEASURED] = []
 
 
+# under pytest-xdist (`make test` runs workers) each worker has its own stash: a worker hands its lines
+# to the controller, which prints them all
+def pytest_sessionfinish(session):
+    out = getattr(session.config, "workeroutput", None)
+    if out is not None:
+        out["measured"] = list(session.config.stash.get(MEASURED, []))
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    node.config.stash[MEASURED].extend(getattr(node, "workeroutput", {}).get("measured", []))
+
+
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
     lines = config.stash.get(MEASURED, [])
     if lines:

@@ -40,7 +40,13 @@ def setk(cfg, dotted, value):
     return cfg
 
 
-DELETE = object()
+class _Delete:
+    """the key removed from the config (its repr is stable, so test ids are the same in every process)"""
+    def __repr__(self):
+        return "<deleted>"
+
+
+DELETE = _Delete()
 
 # (key path with '/' separators, bad value, fragments the message must contain)
 BAD = [

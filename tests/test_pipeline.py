@@ -423,9 +423,10 @@ def test_snakemake_lint_has_only_the_answered_lint():
 
 
 def test_run_tables_take_dt_g_and_thickness_from_the_runs_run_state(tmp_path):
-    """analysis.tables.per_run.run_state: dt and g are the variables the shear was given (a left-out one: the deck
-    default of analysis/setup/deck_registry.py), the thickness the template's blk_t, else its packing's pack_info.csv;
-    without run_state.json the message says where it comes from."""
+    """analysis.tables.per_run.run_state: dt and g are the variables the shear was given, the thickness the
+    template's blk_t, else its packing's pack_info.csv; without run_state.json, or with one that lacks dt, g,
+    tdir or pack_dir, the message names the file and what is missing (no fallback to the config or the deck
+    defaults)."""
     from analysis.tables.per_run import run_state
 
     run, tdir, pack = tmp_path / "run", tmp_path / "tmpl", tmp_path / "pack"
@@ -433,10 +434,24 @@ def test_run_tables_take_dt_g_and_thickness_from_the_runs_run_state(tmp_path):
         d.mkdir()
     with pytest.raises(FileNotFoundError, match="run_state.json missing.*run the shear with the pipeline"):
         run_state(run)
-    (run / "run_state.json").write_text(json.dumps({"variables": {"dt": "2.5e-06", "tdir": str(tdir),
-                                                                  "pack_dir": str(pack)}}))
+    full = {"dt": "2.5e-06", "g": "9.7", "tdir": str(tdir), "pack_dir": str(pack)}
+    for left_out in (["g"], ["dt", "g"], ["pack_dir"]):
+        (run / "run_state.json").write_text(json.dumps({"variables": {k: x for k, x in full.items()
+                                                                      if k not in left_out}}))
+        with pytest.raises(ValueError) as e:
+            run_state(run)
+        msg = str(e.value)
+        assert str(run / "run_state.json") in msg and "rerun the shear with the pipeline" in msg
+        assert [k for k in full if f" {k} (" in msg] == left_out, msg
+    (run / "run_state.json").write_text(json.dumps({"deck": "inputs/shear.in"}))
+    with pytest.raises(ValueError, match="no 'variables' object"):
+        run_state(run)
+    (run / "run_state.json").write_text(json.dumps({"variables": {**full, "dt": "fast"}}))
+    with pytest.raises(ValueError, match="dt = 'fast' is not a number"):
+        run_state(run)
+    (run / "run_state.json").write_text(json.dumps({"variables": full}))
     (pack / "pack_info.csv").write_text("blk_t,F_lid\n0.02,1.0\n")
     st = run_state(run)
-    assert (st["dt"], st["g"], st["thickness"]) == (2.5e-6, 9.81, 0.02) and st["tdir"] == tdir
+    assert (st["dt"], st["g"], st["thickness"]) == (2.5e-6, 9.7, 0.02) and st["tdir"] == tdir
     (tdir / "info.in").write_text("variable blk_t equal 0.0133     # out-of-plane thickness [m]\n")
     assert run_state(run)["thickness"] == 0.0133

@@ -15,7 +15,6 @@ from ..readers.io import read_histogram, read_timeseries, write_json, write_tabl
 from ..readers.units import (force_per_metre, histogram_per_metre, histogram_thickness, thickness_from_info,
                              thickness_from_pack_info)
 from ..readers.window import snapshot_files, step_displacement, window_histogram
-from ..setup.deck_registry import param
 from ..setup.specs import diagnostics_spec, findings_spec
 from .energy_books import add_external_work, read_deck_info, run_budget
 
@@ -64,22 +63,36 @@ SOURCE_LABELS = {"pairs": "block pairs", "contacts": "sphere contacts"}
 
 def run_state(rundir: Path) -> dict:
     """What a shear run was run with, from its ``run_state.json`` (written by ``iceshear run``,
-    :func:`analysis.setup.jobs.run_deck`: the deck variables the pipeline gave it): ``dt`` [s], ``g`` [m/s2]
-    (a variable the pipeline left out has the deck's default, analysis/setup/deck_registry.py), ``tdir`` and
-    ``pack_dir`` (the template and the packing folders: block mass, thickness, lid load), and
-    ``thickness`` [m] (:func:`run_thickness` of those folders)."""
+    :func:`analysis.setup.jobs.run_deck`: the deck variables the pipeline gave it): ``dt`` [s], ``g`` [m/s2],
+    ``tdir`` and ``pack_dir`` (the template and the packing folders: block mass, thickness, lid load), and
+    ``thickness`` [m] (:func:`run_thickness` of those folders). The pipeline gives every shear all four
+    (analysis/setup/deck_registry.py rows dt, g, tdir, pack_dir); a file without one of them is refused
+    naming it, rather than taking a value from the config or the deck default (a second route)."""
     import json
 
     f = Path(rundir) / "run_state.json"
     if not f.is_file():
         raise FileNotFoundError(f"{f} missing: the run's dt, g and template are read from it (written by "
                                 "`iceshear run` when the pipeline starts the shear); run the shear with the pipeline")
-    v = json.loads(f.read_text()).get("variables", {})
-    missing = [k for k in ("tdir", "pack_dir") if not v.get(k)]
+    try:
+        v = json.loads(f.read_text()).get("variables")
+    except (ValueError, AttributeError) as e:
+        raise ValueError(f"{f}: not a run state (a JSON object with the run's 'variables'): {e}") from None
+    if not isinstance(v, dict):
+        raise ValueError(f"{f}: no 'variables' object (the deck variables `iceshear run` gave the shear); "
+                         "rerun the shear with the pipeline")
+    need = {"dt": "the time step", "g": "the gravity", "tdir": "the template folder", "pack_dir": "the packing folder"}
+    missing = [k for k in need if v.get(k) in (None, "")]
     if missing:
-        raise ValueError(f"{f}: no {' and '.join(missing)} among its variables (the shear's template and packing "
-                         "folders, analysis.setup.jobs.shear_vars); rerun the shear with the pipeline")
-    out = {k: float(v.get(k, param(k).default)) for k in ("dt", "g")}
+        raise ValueError(f"{f}: no {', '.join(f'{k} ({need[k]})' for k in missing)} among its variables (the run "
+                         "tables read them from the run, not from the config; analysis.setup.jobs.shear_vars gives "
+                         "them to every shear): rerun the shear with the pipeline")
+    out = {}
+    for k in ("dt", "g"):
+        try:
+            out[k] = float(v[k])
+        except (TypeError, ValueError):
+            raise ValueError(f"{f}: {k} = {v[k]!r} is not a number") from None
     out["tdir"], out["pack_dir"] = Path(v["tdir"]), Path(v["pack_dir"])
     out["thickness"] = run_thickness(out["tdir"], out["pack_dir"])
     return out

@@ -320,38 +320,60 @@ def test_dt_safety_is_given_only_when_it_is_not_the_decks_default():
     assert param("dt_safety").default == "0.5"
 
 
-# ----------------------------------------------------------------------------- (d) the contact model, once
-CONTACT_USERS = ("inputs/lib/contact.in", "inputs/lib/walls.in", "inputs/lib/convert_pack.in")
+# ----------------------------------------------------------------------------- (d) the contact style, once
+CONTACT_USERS = {"inputs/lib/contact.in": ["pair"], "inputs/lib/walls.in": ["wall"],
+                 "inputs/lib/convert_pack.in": ["pair", "wall"]}
+CONTACT_COMMAND = re.compile(r"^\s*(pair_style|pair_coeff|fix\s+\S+\s+all\s+wall/gran)\b", re.M)
+STYLE = "inputs/lib/contact_style.in"
 
 
-def test_the_contact_model_is_written_once():
-    """`model ... tangential ...` is spelled in lib/contact_model.in only; the pair style and the walls of
-    every deck of inputs/ (the lib files above) take ${contact_model}."""
-    spelled = [str(f.relative_to(ROOT)) for f in sorted((ROOT / "inputs/lib").glob("*.in"))
-               if re.search(r"^[^#]*\bmodel \$\{normal_model\}", f.read_text(), re.M)]
-    assert spelled == ["inputs/lib/contact_model.in"]
-    for f in CONTACT_USERS:
-        lines = [l for l in (ROOT / f).read_text().splitlines()
-                 if re.match(r"\s*(pair_style|fix\s+\S+\s+all\s+wall/gran)", l)]
-        assert lines and all("gran ${contact_model} " in l for l in lines), (f, lines)
+def test_the_contact_style_is_written_once():
+    """`model ... tangential ...`, `pair_style`, `pair_coeff` and the walls' `fix ... wall/gran` are written in
+    lib/contact_style.in only (no other file of the decks, inputs/*.in and inputs/lib/*.in); contact.in,
+    walls.in and convert_pack.in include it at the stages they need, each stage set just before."""
+    decks = sorted([*(ROOT / "inputs").glob("*.in"), *(ROOT / "inputs/lib").glob("*.in")])
+    spelled = [str(f.relative_to(ROOT)) for f in decks if re.search(r"^[^#]*\bmodel \$\{normal_model\}", f.read_text(), re.M)]
+    assert spelled == [STYLE]
+    commands = {str(f.relative_to(ROOT)) for f in decks if CONTACT_COMMAND.search(f.read_text())}
+    assert commands == {STYLE}
+    for f, stages in CONTACT_USERS.items():
+        lines = [l.split() for l in (ROOT / f).read_text().splitlines() if l.strip() and not l.lstrip().startswith("#")]
+        got = [lines[k - 1][3] for k, l in enumerate(lines)
+               if l == ["include", "${root}/" + STYLE] and lines[k - 1][:3] == ["variable", "contact_stage", "string"]]
+        assert got == stages and sum(l[:2] == ["include", "${root}/" + STYLE] for l in lines) == len(stages), (f, got)
+    labels = re.findall(r"^label contact_(\w+)$", (ROOT / STYLE).read_text(), re.M)
+    assert set(stages for v in CONTACT_USERS.values() for stages in v) <= set(labels)
+
+
+# the contact lines before lib/contact_style.in (commit 7e19792^): what the engine must still execute
+BEFORE = {"pair": ["pair_style gran model ${normal_model} tangential ${tangential_now} ${contact_extra} "
+                   "tangential_damping ${tdamp}", "pair_coeff * *"],
+          "wall": ["fix wallc all wall/gran model ${normal_model} tangential ${tangential_now} ${contact_extra} "
+                   "mesh n_meshes 2 meshes lowm upm tangential_damping ${tdamp}"]}
 
 
 @pytest.mark.engine
-def test_contact_model_expands_to_the_words_of_before(liggghts, tmp_path):
-    """The engine reads ${contact_model} as the words the lines had before it (commit 5d2905e: `model
-    ${normal_model} tangential ${tangential_now} ${contact_extra}`) for a clump's empty contact_extra and a
-    superquadric's keywords, and takes tangential_now when the file is included (lib/convert_pack.in)."""
-    deck = tmp_path / "t.in"
-    lines = []
+def test_contact_style_executes_the_words_of_before(liggghts, tmp_path):
+    """The engine executes, at each stage of lib/contact_style.in, the commands the decks had before it, word
+    for word after substitution (`echo screen` prints each command as substituted, before it runs), for a
+    clump's empty contact_extra and a superquadric's keywords, taking tangential_now when it is included
+    (lib/convert_pack.in switches it between the stages). No box is made, so the first command of a stage
+    stops the run with an ERROR after its echo: one run per stage, checked up to that command; pair_coeff
+    is checked as a word of the file."""
+    text = (ROOT / STYLE).read_text()
+    assert "\npair_coeff * *\n" in text
     for extra in ("", "rolling_friction face surface superquadric"):
-        lines += ["variable normal_model string evp", f'variable contact_extra string "{extra}"']
         for tm in ("rate_dependent", "rate_state"):
-            lines += [f"variable tangential_now string {tm}", f"include {ROOT}/inputs/lib/contact_model.in",
-                      'print "<${contact_model}>"']
-    deck.write_text("\n".join(lines) + "\n")
-    out = subprocess.run([str(liggghts), "-in", str(deck), "-log", "none"], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=60).stdout
-    got = [l[1:-1].split() for l in out.splitlines() if l.startswith("<")]
-    want = [f"model evp tangential {tm} {extra}".split() for extra in ("", "rolling_friction face surface superquadric")
-            for tm in ("rate_dependent", "rate_state")]
-    assert got == want, out[-2000:]
+            var = {"normal_model": "evp", "tangential_now": tm, "contact_extra": extra, "tdamp": "off"}
+            for stage, want in BEFORE.items():
+                deck = tmp_path / f"{stage}.in"
+                deck.write_text("\n".join([*(f'variable {k} string "{v}"' for k, v in var.items()),
+                                           f"variable contact_stage string {stage}", "echo screen",
+                                           f"include {ROOT / STYLE}", ""]))
+                out = subprocess.run([str(liggghts), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+                                     capture_output=True, text=True, timeout=60).stdout
+                cmd = want[0]
+                for k, v in var.items():
+                    cmd = cmd.replace("${%s}" % k, v)
+                got = [l.split() for l in out.splitlines() if l.split()[:1] == cmd.split()[:1]]
+                assert got and got[-1] == cmd.split(), (stage, extra, tm, out[-2000:])

@@ -207,6 +207,22 @@ def test_a_new_row_reaches_the_records_of_packings_and_checkpoints(tmp_path):
     assert "ERROR" not in _checks_sh(root, params, **shear)
 
 
+def test_a_superquadric_only_row_reaches_the_superquadric_records(tmp_path):
+    """A row with only="superquadric" (as sq_rolling) goes to sq_vars, which checks.sh adds to all three
+    records with superquadric templates, and to the docs' sentence about them; not to the plain lists."""
+    row = Param("foo_sq", "flat", "–", "a new superquadric switch", check=(("flat", "flat"), ("round", "round")),
+                placed=True, pack="match", resume=True, only="superquadric")
+    root = _copy_repo(tmp_path)
+    params = PARAMS + [row]
+    assert MK.main([], root=root, params=params) == 0
+    sh = (root / "inputs/lib/checks.sh").read_text()
+    assert _words(sh, "sq_vars") == ["sq_rolling", "foo_sq"]
+    for name in ("pack_record", "pack_match", "resume_match"):
+        assert "foo_sq" not in _words(sh, name), name
+    docs = (root / "docs/decks.md").read_text()
+    assert "With superquadric templates both also hold `sq_rolling foo_sq`, compared as the others." in docs
+
+
 def test_a_recorded_row_must_be_passed_to_the_checks():
     """A row recorded in pack_vars.in / run_vars.in that checks.sh is not given is refused by the generator."""
     bad = Param("foo_x", None, "–", "defined elsewhere", where="lib/friction_<mu>.in", resume=True)

@@ -22,8 +22,8 @@ include: "workflow/rules/dt_convergence.smk"
 report: "workflow/report/workflow.rst"
 
 
+# the default target: the files of the configuration's study (key `study`, config/studies/<study>.yaml; without
+# it the campaign), as the study's rule file registered them in STUDY_TARGETS (common.smk)
 rule all:
     input:
-        # a study's configuration (config/studies/, key `study`) makes the study's report instead
-        rules.dt_convergence.input if config.get("study") == "dt_convergence" else
-        [f"{RES}/report/report.md", f"{RES}/report/report.html", f"{RES}/metrics/findings.json"],
+        study_target,

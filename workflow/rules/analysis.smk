@@ -119,3 +119,7 @@ rule report:
     shell:
         "{params.py} -m analysis.cli report --config {params.cfg:q} --metrics {input.metrics} --runs {input.runs} "
         "--figdir {params.figdir} --md {output.md} --html {output.html} > {log} 2>&1"
+
+
+# the campaign: the default target of a configuration without `study` (rule all, Snakefile)
+STUDY_TARGETS["campaign"] = lambda wc: [rules.report.output.md, rules.report.output.html, rules.metrics.output.json]

@@ -20,7 +20,6 @@ from analysis.setup.config import (ConfigError, block_blockiness, block_layout, 
                                    engine_binary, resolve_auto_dt, size_dt)
 from analysis.setup.checks import check_config
 from analysis.setup.specs import specimen_selection
-from analysis.studies.dt_convergence import factor_label
 from analysis.setup.jobs import pack_vars, shear_vars
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -109,16 +108,7 @@ def run_tables_config(size):
             * config["loading"]["shear_velocity"]}
 
 
-# ---- the time-step convergence study (workflow/rules/dt_convergence.smk) -------------------------------
-DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
-DTX = f"{RES}/dtx{{dtf}}"     # a study job's folder: the factor as factor_label spells it
-
-
-def dt_shear(wc) -> float:
-    """The shear time step of a study job: its factor x the size's dt."""
-    return float(wc.dtf) * size_dt(config, wc.size)
-
-
+# ---- the report stamp of every study (commit, config hash, command; CPU time: the benchmark files) -------------
 def git_commit() -> str:
     """HEAD of the work tree, '-dirty' (as git describe) if tracked files differ from it (the report's stamp)."""
     def git(*a):
@@ -131,9 +121,20 @@ CONFIG_HASH = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).enc
 COMMAND = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
 
 
-def dt_study_benchmarks():
-    """The benchmark files of the study's packings and shears (the report's cost table)."""
-    packs = [f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
-    shears = [f"{RES}/dtx{factor_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
-              for f in DT_FACTORS for r in runs()]
-    return [*packs, *shears]
+def stamp_json(wc=None) -> str:
+    """The stamp a study's report rule passes to its command (``--stamp``), as JSON."""
+    return json.dumps({"commit": git_commit(), "config_hash": CONFIG_HASH, "command": COMMAND})
+
+
+# ---- the default target: `rule all` (Snakefile) makes the target of the configuration's `study` -------------
+# Each study's rule file registers a function (wildcards -> files) under its name; the campaign (no `study`
+# key) is "campaign" (workflow/rules/analysis.smk). rule all never branches on the study.
+STUDY_TARGETS = {}
+
+
+def study_target(wc=None):
+    """The files of the configuration's study (key `study`, default the campaign)."""
+    name = config.get("study", "campaign")
+    if name not in STUDY_TARGETS:
+        raise WorkflowError(f"CONFIG ERROR: study {name!r} has no registered target (known: {', '.join(sorted(STUDY_TARGETS))})")
+    return STUDY_TARGETS[name](wc)

@@ -3,10 +3,26 @@
 # step), then the findings' metrics side by side with their seed scatter -> {RES}/report.md.
 #
 #   .venv/bin/snakemake --cores 2 --configfile config/studies/dt_convergence.yaml
-#   (its `study` key makes rule all this report; or name the target rule dt_convergence before --configfile)
+#   (its `study: dt_convergence` makes rule all this study's target, registered below; or name the target
+#   rule dt_convergence before --configfile)
 #
 # The shear, run-tables and aggregate jobs are the campaign's rules (`use rule`) with the factor in their
 # paths ({RES}/dtx<factor>/...) and the shear dt in their variables; the campaign's own jobs are untouched.
+from analysis.studies.dt_convergence import factor_label
+
+DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
+DTX = f"{RES}/dtx{{dtf}}"     # a study job's folder: the factor as factor_label spells it
+
+
+# the shear time step of a study job: its factor x the size's dt
+dt_shear = lambda wc: float(wc.dtf) * size_dt(config, wc.size)
+# the benchmark files of the study's packings and shears (the report's cost table)
+DT_BENCH = ([f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
+            + [f"{RES}/dtx{factor_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
+               for f in DT_FACTORS for r in runs()])
+# (no `def` here: snakemake --lint asks for functions in common.smk; the study's helpers are expressions)
+
+
 wildcard_constraints:
     dtf=_alt([factor_label(f) for f in DT_FACTORS]),
 
@@ -52,7 +68,7 @@ use rule aggregate as aggregate_dt with:
 rule dt_convergence_report:
     input:
         runs=[f"{RES}/dtx{factor_label(f)}/tables/runs.csv" for f in DT_FACTORS],
-        bench=dt_study_benchmarks(),
+        bench=DT_BENCH,
     output:
         md=f"{RES}/report.md",
         html=report(f"{RES}/report.html", caption="../report/dt_convergence.rst", category="dt convergence"),
@@ -61,7 +77,7 @@ rule dt_convergence_report:
         py=PY,
         cfg=json.dumps(config),
         factors=" ".join(factor_label(f) for f in DT_FACTORS),
-        stamp=lambda wc: json.dumps({"commit": git_commit(), "config_hash": CONFIG_HASH, "command": COMMAND}),
+        stamp=stamp_json,
     log:
         f"{RES}/logs/dt_convergence_report.log",
     resources:
@@ -76,3 +92,6 @@ rule dt_convergence_report:
 rule dt_convergence:
     input:
         rules.dt_convergence_report.output,
+
+
+STUDY_TARGETS["dt_convergence"] = lambda wc: rules.dt_convergence.input

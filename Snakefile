@@ -17,6 +17,7 @@ include: "workflow/rules/engine.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/dt_convergence.smk"
+include: "workflow/rules/diagnostics.smk"
 
 
 report: "workflow/report/workflow.rst"

@@ -184,24 +184,29 @@ def cmd_dt_convergence(a) -> int:
 
 
 def cmd_diagnostics_summary(a) -> int:
-    from .studies.diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
+    """The diagnostics study's report: the variants' runs tables side by side, stamped, with the study's cost."""
+    from .readers.io import write_json, write_text
+    from .report.markdown import markdown_to_html
+    from .report.stamp import benchmark_cost
+    from .studies import diagnostics_summary as DS
 
-    variants = read_variants(Path(a.root))
-    if not variants:
-        raise SystemExit(f"iceshear diagnostics-summary: no <variant>/tables/runs.csv under {a.root} "
-                         "(run the diagnostics variants first: docs/pipeline.md, Diagnostics)")
-    out = Path(a.out or Path(a.root) / "summary.md")
-    tmp = out.with_suffix(".md.tmp")
-    scatter = None
-    if a.scatter:
-        runs = Path(a.scatter) / "tables" / "runs.csv"
-        if not runs.exists():
-            raise SystemExit(f"iceshear diagnostics-summary: --scatter {a.scatter} has no tables/runs.csv "
-                             "(run the statistics configuration first: docs/pipeline.md)")
-        scatter = seed_scatter(pd.read_csv(runs))
-    tmp.write_text(summary_markdown(summary_table(variants), scatter=scatter))
-    os.replace(tmp, out)
-    print(f"{out}: {len(variants)} variants ({', '.join(variants)})")
+    cfg = _cfg(a.config)
+    variants = DS.read_variants(a.variants, a.runs)
+    table = DS.summary_table(variants)
+    kw = {k: cfg[k] for k in ("baseline", "drive", "damping") if k in cfg}
+    if "fast_speed" in cfg:
+        kw["fast_speed"] = float(cfg["fast_speed"])
+    base = kw.get("baseline", "v0.02")
+    scatter = DS.seed_scatter(variants[base]) if base in variants else None
+    cost = benchmark_cost(a.bench) if a.bench else None
+    stamp = json.loads(a.stamp)
+    md = DS.summary_markdown(table, scatter=scatter, stamp=stamp, bootstrap=cfg.get("bootstrap", {}), cost=cost, **kw)
+    write_text(md, a.md)
+    write_text(markdown_to_html(md, "iceshear: diagnostics"), a.html)
+    write_json({"stamp": stamp, "variants": list(variants), "runs": table.to_dict(orient="records"),
+                "fast_share": DS.intervals(table, "f3_share_fast", cfg.get("bootstrap", {})).to_dict(orient="records"),
+                "cost": cost.to_dict(orient="records") if cost is not None else []}, a.json)
+    print(f"{a.md}: {len(variants)} variants ({', '.join(variants)})")
     return 0
 
 
@@ -276,11 +281,15 @@ def main(argv=None) -> int:
         s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_dt_convergence)
 
-    s = sub.add_parser("diagnostics-summary", help="the diagnostics variants side by side (results/diagnostics/summary.md)")
-    s.add_argument("--root", default="results/diagnostics", help="folder holding one output root per variant")
-    s.add_argument("--out", default=None, help="default: <root>/summary.md")
-    s.add_argument("--scatter", default=None,
-                   help="output root of a many-seed campaign (e.g. results/stats) for the seed scatter")
+    s = sub.add_parser("diagnostics-summary", help="the diagnostics study's report (results/diagnostics/report.md): "
+                                                   "the variants side by side")
+    s.add_argument("--variants", nargs="+", required=True, help="variant names, in --runs order")
+    s.add_argument("--runs", nargs="+", required=True, help="tables/runs.csv of each variant")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--config", default="{}", help='JSON {"baseline", "drive", "damping", "fast_speed", "bootstrap"}')
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html", "json"):
+        s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_diagnostics_summary)
 
     a = p.parse_args(argv)

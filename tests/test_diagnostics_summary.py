@@ -1,12 +1,14 @@
-"""The diagnostics variants side by side (analysis/studies/diagnostics_summary.py): synthetic runs tables."""
+"""The diagnostics variants side by side (analysis/studies/diagnostics_summary.py, the diagnostics study's
+report command): synthetic runs tables; seed means, scatter and intervals; the stamped report."""
+import json
 import math
 
 import pandas as pd
 import pytest
 
 from analysis.cli import main
-from analysis.studies.diagnostics_summary import (COLUMNS, answer_lines, read_variants, seed_scatter, spread,
-                                                  summary_markdown, summary_table)
+from analysis.studies.diagnostics_summary import (COLUMNS, answer_lines, intervals, read_variants, seed_scatter,
+                                                  spread, summary_markdown, summary_table)
 
 
 def runs(fast: float, viscous: float, cases=("mu0.1", "ratedep")) -> pd.DataFrame:
@@ -45,16 +47,39 @@ def test_answer_lines_carry_the_numbers():
     assert answer_lines(summary_table(VARIANTS), "mu0.7") == ["- mu0.7: the baseline variant v0.02 did not run."]
 
 
-def test_command_reads_variant_roots_and_refuses_an_empty_root(tmp_path):
+def test_command_writes_the_stamped_report(tmp_path):
+    paths = []
     for name, df in VARIANTS.items():
         (tmp_path / name / "tables").mkdir(parents=True)
         df.to_csv(tmp_path / name / "tables" / "runs.csv", index=False)
-    assert list(read_variants(tmp_path)) == sorted(VARIANTS)
-    assert main(["diagnostics-summary", "--root", str(tmp_path)]) == 0
-    md = (tmp_path / "summary.md").read_text()
-    assert md == summary_markdown(summary_table(VARIANTS)) and md.count("\n| zeta0.7 |") == 2
-    with pytest.raises(SystemExit, match="no <variant>/tables/runs.csv"):
-        main(["diagnostics-summary", "--root", str(tmp_path / "empty")])
+        paths.append(str(tmp_path / name / "tables" / "runs.csv"))
+    bench = tmp_path / "b" / "benchmarks" / "shear" / "x.tsv"
+    bench.parent.mkdir(parents=True)
+    bench.write_text("s\th:m:s\tmax_rss\tcpu_time\n12.5\t0:00:12\t100\t11.0\n")
+    stamp = {"commit": "abc123", "config_hash": "feedbeef", "command": "snakemake --cores 2"}
+    out = {k: tmp_path / f"report.{k}" for k in ("md", "html", "json")}
+    assert main(["diagnostics-summary", "--variants", *VARIANTS, "--runs", *paths, "--bench", str(bench),
+                 "--config", json.dumps({"baseline": "v0.02", "bootstrap": {"n_resamples": 200, "level": 0.95, "rng_seed": 1}}),
+                 "--stamp", json.dumps(stamp), *[a for k, p in out.items() for a in (f"--{k}", str(p))]]) == 0
+    md = out["md"].read_text()
+    for s in ("abc123", "feedbeef", "snakemake --cores 2", "## Cost", "## Over seeds", "v0.04: 30.0 %"):
+        assert s in md, s
+    assert md.count("\n| zeta0.7 | ") >= 2 and "<html" in out["html"].read_text().lower()
+    assert json.loads(out["json"].read_text())["stamp"] == stamp
+    with pytest.raises(ValueError, match="2 variants for 1 runs tables"):
+        read_variants(["a", "b"], [paths[0]])
+
+
+def test_answer_lines_use_the_seed_means_and_intervals_cover_them():
+    three = {v: pd.concat([runs(f + d, 0.1).assign(seed=k) for k, d in enumerate((-0.01, 0.0, 0.01), 1)])
+             for v, f in (("v0.01", 0.1), ("v0.02", 0.2), ("v0.04", 0.3))}
+    t = summary_table(three)
+    assert len(t) == 3 * 2 * 3
+    assert "v0.01: 10.0 %, v0.02: 20.0 %, v0.04: 30.0 %" in answer_lines(t, "ratedep")[1]
+    iv = intervals(t, "f3_share_fast", {"n_resamples": 500, "level": 0.95, "rng_seed": 3}).set_index(["variant", "case"])
+    r = iv.loc[("v0.02", "ratedep")]
+    assert r["n"] == 3 and r["mean"] == pytest.approx(0.2) and r["sd"] == pytest.approx(0.01)
+    assert 0.19 - 1e-12 <= r["lo"] <= 0.2 <= r["hi"] <= 0.21 + 1e-12
 
 
 def test_seed_scatter_is_the_sample_sd_and_is_quoted():

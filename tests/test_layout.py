@@ -82,7 +82,7 @@ def test_pipeline_md_rule_table_is_the_rule_files():
     files = ["Snakefile", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "workflow/rules").glob("*.smk"))]
     assert sorted(rows) == sorted(files), "docs/pipeline.md's rule table lists other files than the rule files"
     for f in files:
-        rules = re.findall(r"^(?:use )?rule (\w+)(?: as (\w+))?", (ROOT / f).read_text(), re.M)
+        rules = re.findall(r"^[ \t]*(?:use )?rule (\w+)(?: as (\w+))?", (ROOT / f).read_text(), re.M)
         have = [alias or name for name, alias in rules]
         doc = re.findall(r"`(\w+)`", rows[f])
         assert sorted(doc) == sorted(have), f"docs/pipeline.md's row of {f} names the rules {doc}; the file has {have}"

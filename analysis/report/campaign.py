@@ -61,7 +61,7 @@ def _intervals_table(metrics: dict, keys: list[str], verdict_key: str) -> list[s
     level = metrics["intervals"][0]["level"] if metrics.get("intervals") else 0.95
     few = any(str(iv["verdicts"].get(verdict_key, "")).startswith("too few seeds") for iv in metrics.get("intervals", []))
     hint = (" For verdicts at this level, the statistics configuration runs 8 seeds: `snakemake --cores 2 "
-            "--configfile config/stats.yaml` → results/stats/report (docs/pipeline.md)." if few else "")
+            "--configfile config/studies/stats.yaml` → results/stats/report (docs/pipeline.md)." if few else "")
     return ([f"Over seeds, per block size: point value and {level * 100:g} % bootstrap interval (paired over seeds, "
              f"percentile; analysis/measures/stats.py).{hint}", ""]
             + markdown_table(["size", "seeds", *keys, "verdict on the intervals"], rows))

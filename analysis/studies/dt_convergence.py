@@ -28,6 +28,8 @@ import pandas as pd
 from ..measures import stats as S
 from ..readers.io import write_json, write_text
 from ..report.markdown import markdown_table, markdown_to_html, number
+from ..report.stamp import benchmark_cost, stamp_lines  # noqa: F401  (benchmark_cost: the study's cost)
+from ..report.stamp import cost_lines as report_cost_lines
 from ..setup.config import size_dt
 from ..setup.specs import findings_spec
 from ..tables.aggregate import per_seed_samples
@@ -140,16 +142,6 @@ def finding_verdicts(runs: pd.DataFrame, config: dict) -> dict:
     return out
 
 
-def benchmark_cost(paths: list[str | Path]) -> pd.DataFrame:
-    """Snakemake benchmark files -> one row each: path, wall s, CPU s (``cpu_time``), max RSS [MB]."""
-    rows = []
-    for p in map(Path, paths):
-        t = pd.read_csv(p, sep="\t")
-        rows.append({"path": str(p), "wall_s": float(t["s"].iloc[0]), "cpu_s": float(t["cpu_time"].iloc[0]),
-                     "max_rss_mb": float(t["max_rss"].iloc[0])})
-    return pd.DataFrame(rows)
-
-
 def study(runs_by_factor: dict[str, pd.DataFrame], factors: list[float], config: dict) -> dict:
     """The whole comparison: per size, every metric at every factor and against the first factor, the
     findings' verdicts per factor, and the tally of verdicts."""
@@ -207,27 +199,10 @@ def _percent(x) -> str:
     return f"{number(x * 100, 2)} %" if np.isfinite(x) else "n/a"
 
 
-def _stamp_lines(stamp: dict) -> list[str]:
-    return [f"- commit: `{stamp.get('commit', 'unknown')}`", f"- config hash: `{stamp.get('config_hash', 'unknown')}`",
-            f"- command: `{stamp.get('command', 'unknown')}`", ""]
-
-
 def cost_lines(cost: pd.DataFrame, labels: list[str]) -> list[str]:
     """CPU seconds per job from the benchmark files: the packings, and the shears of each factor."""
-    if cost is None or not len(cost):
-        return []
-    kinds = [("packing", cost[cost["path"].str.contains("/benchmarks/pack/")])]
-    kinds += [(f"shear, dt × {lab}", cost[cost["path"].str.contains(f"/dtx{lab}/benchmarks/shear/", regex=False)])
-              for lab in labels]
-    rows = [[k, len(c), number(c["cpu_s"].mean()), f"{number(c['cpu_s'].min())}–{number(c['cpu_s'].max())}",
-             number(c["wall_s"].mean()), number(c["cpu_s"].sum()), number(c["wall_s"].sum())] for k, c in kinds if len(c)]
-    rows.append(["all", len(cost), "", "", "", number(cost["cpu_s"].sum()), number(cost["wall_s"].sum())])
-    return (["## Cost (Snakemake benchmark files of this run)", "",
-             "CPU s = the benchmark's `cpu_time`: Snakemake samples the job's processes every 0.5 s for its "
-             "first 15 s, then every 30 s, so the CPU after the last sample is missing — exact for short jobs, a "
-             "lower bound for long ones. Wall s = the job's wall time (exact; includes waiting for a core on a "
-             "shared machine).", ""]
-            + markdown_table(["job", "n", "CPU s, mean", "CPU s, range", "wall s, mean", "CPU s, total", "wall s, total"], rows))
+    return report_cost_lines(cost, [("packing", "/benchmarks/pack/")]
+                             + [(f"shear, dt × {lab}", f"/dtx{lab}/benchmarks/shear/") for lab in labels])
 
 
 def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame | None = None) -> str:
@@ -236,7 +211,7 @@ def build_markdown(result: dict, config: dict, stamp: dict, cost: pd.DataFrame |
     bs = result["bootstrap"]
     level = float(bs["level"])
     L = ["# Time-step convergence of the findings (issue 21, 1b)", ""]
-    L += _stamp_lines(stamp)
+    L += stamp_lines(stamp)
     L += [f"Cases {', '.join(result['cases'])}; block sizes {', '.join(result['sizes'])}; seeds "
           f"{', '.join(map(str, result['seeds']))}; box L = {config['box']['length']} m, H = "
           f"{config['box']['target_height']} m, shear {config['loading']['displacement']} m at "

@@ -6,6 +6,7 @@
 # exact pins, + pyproject.toml) and our engine build (engine/build.sh); tools/setup.sh makes both on a
 # Debian machine. A conda environment would be a second, untested description of the same software
 # (conda channels are not reachable from the machines this is developed and tested on).
+import copy
 import hashlib
 import json
 import re
@@ -21,6 +22,11 @@ from analysis.setup.config import (ConfigError, block_blockiness, block_layout, 
 from analysis.setup.checks import check_config
 from analysis.setup.specs import specimen_selection
 from analysis.setup.jobs import pack_vars, shear_vars
+from analysis.studies.variants import variant_config
+
+# the configuration as given (config.yaml + --configfile files + --config), before the schema's defaults and
+# dt: auto are filled in: the base of a study's variants (variant_config(RAW_CONFIG, ...), variant_module below)
+RAW_CONFIG = copy.deepcopy(config)
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
 try:
@@ -138,3 +144,25 @@ def study_target(wc=None):
     if name not in STUDY_TARGETS:
         raise WorkflowError(f"CONFIG ERROR: study {name!r} has no registered target (known: {', '.join(sorted(STUDY_TARGETS))})")
     return STUDY_TARGETS[name](wc)
+
+
+# ---- a study's variants: the whole campaign workflow again, with the variant's configuration -------------
+# A variant is a Snakemake module of this workflow (the Snakefile) given the study's configuration with the
+# variant's keys merged over it and its own output root; its rules are used under the prefix `<name>_`
+# (all but `all` and the engine builds, so every variant's jobs use this workflow's engine). The variant's
+# configuration is checked and validated like any other (the module runs common.smk). The keys that make a
+# study (analysis.studies.variants.STUDY_KEYS) are dropped from it (variant_config), so a variant is a plain campaign.
+
+
+def variant_module(name: str, cfg: dict) -> str:
+    """Register the campaign workflow with configuration ``cfg`` as module ``name`` and use its rules as
+    ``<name>_<rule>``; returns the prefix."""
+    workflow.module(name, snakefile=workflow.main_snakefile, config=cfg)
+    workflow.userule(rules=["*"], from_module=name, exclude_rules=["all", "engine", "engine_superquadric"],
+                     name_modifier=f"{name}_*")(lambda: None)
+    return f"{name}_"
+
+
+def rule_name(text: str) -> str:
+    """A variant's name as a rule-name part (letters, digits, _)."""
+    return re.sub(r"\W", "_", str(text))

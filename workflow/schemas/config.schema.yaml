@@ -278,8 +278,24 @@ properties:
     additionalProperties: false
   study:
     type: string
-    enum: [dt_convergence]
-    description: "the study a configuration runs (config/studies/): `snakemake` without a target then makes its report ({results}/report.md) instead of the campaign's"
+    enum: [campaign, dt_convergence, diagnostics, scaling, shape, bench]
+    description: "the study a configuration runs (config/studies/<study>.yaml): `snakemake` without a target then makes its target (its report, {results}/report.md; workflow/rules/<study>.smk registers it) instead of the campaign's"
+  diagnostics:
+    # the diagnostics study (config/studies/diagnostics.yaml, workflow/rules/diagnostics.smk): each variant is
+    # the campaign with its keys merged over the study's configuration, in {results}/<variant>/
+    type: object
+    required: [variants]
+    properties:
+      variants:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+        additionalProperties: {type: object, not: {anyOf: [{required: [results]}, {required: [study]}]}}
+        description: "variant name -> the configuration keys it changes (validated, merged, as a campaign of its own)"
+      baseline: {type: string, description: "the variant both sweeps start from"}
+      drive: {type: array, items: {type: string}, description: "the drive-speed sweep's variants"}
+      damping: {type: array, items: {type: string}, description: "the damping sweep's variants"}
+    additionalProperties: false
   dt_convergence:
     # the time-step convergence study (config/studies/dt_convergence.yaml, workflow/rules/dt_convergence.smk):
     # every packing of `sizes` x `seeds` sheared with every case of `cases` at each factor x block_sizes.<size>.dt

@@ -2,7 +2,7 @@
 # Large blocks only (the paper's Fig. 5 configuration; ~30 s per shear run here), 8 seeds, all four
 # cases = 32 shear runs + 8 packings, ~10 min on 2 cores. Merged over config.yaml like config/ci.yaml:
 #
-#   .venv/bin/snakemake --cores 2 --configfile config/stats.yaml
+#   .venv/bin/snakemake --cores 2 --configfile config/studies/stats.yaml
 #
 # Outputs under results/stats/ (the campaign's results/ stay as they are); the report's "over seeds"
 # tables then carry 95 % intervals from 8 seeds and verdicts "holds at 95 %" / "not shown at 95 %".

@@ -1,0 +1,47 @@
+# The diagnostics study (docs/pipeline.md, Diagnostics): each variant of diagnostics.variants is the campaign
+# with the variant's keys (a Snakemake module of this workflow, variant_module in common.smk) in
+# {RES}/<variant>/; the summary puts the variants' per-run diagnostics side by side -> {RES}/report.md.
+#
+#   .venv/bin/snakemake --cores 2 --configfile config/studies/diagnostics.yaml
+#
+# Defined for the study's configuration only (`study: diagnostics`).
+if config.get("study") == "diagnostics":
+    DIAG = config["diagnostics"]
+    DIAG_VARIANTS = DIAG["variants"]
+
+    # one module per variant: its rules are diag_<variant>_<rule>, its outputs under {RES}/<variant>/
+    DIAG_PREFIX = {v: variant_module(f"diag_{rule_name(v)}", variant_config(RAW_CONFIG, o, f"{RES}/{v}"))
+                   for v, o in DIAG_VARIANTS.items()}
+
+    rule diagnostics_report:
+        input:
+            runs=[f"{RES}/{v}/tables/runs.csv" for v in DIAG_VARIANTS],
+            bench=[f"{RES}/{v}/benchmarks/{kind}" for v in DIAG_VARIANTS
+                   for kind in [f"pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
+                   + [f"shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv" for r in runs()]],
+        output:
+            md=f"{RES}/report.md",
+            html=report(f"{RES}/report.html", caption="../report/diagnostics.rst", category="diagnostics"),
+            json=f"{RES}/diagnostics.json",
+        params:
+            py=PY,
+            variants=list(DIAG_VARIANTS),
+            cfg=json.dumps({k: DIAG[k] for k in ("baseline", "drive", "damping") if k in DIAG}
+                           | {"fast_speed": config["analysis"]["diagnostics"]["fast_speed"],
+                              "bootstrap": config["analysis"]["bootstrap"]}),
+            stamp=stamp_json,
+        log:
+            f"{RES}/logs/diagnostics_report.log",
+        resources:
+            runtime=res("report", "runtime"),
+            mem_mb=res("report", "mem_mb"),
+        shell:
+            "{params.py} -m analysis.cli diagnostics-summary --variants {params.variants} --runs {input.runs} "
+            "--bench {input.bench} --config {params.cfg:q} --stamp {params.stamp:q} "
+            "--md {output.md} --html {output.html} --json {output.json} > {log} 2>&1"
+
+    rule diagnostics:
+        input:
+            rules.diagnostics_report.output,
+
+    STUDY_TARGETS["diagnostics"] = lambda wc: rules.diagnostics.input

@@ -38,8 +38,9 @@ PROFILE_OUT ?= docs/measured/profile_shear_step.txt
 PROFILE_MODELS ?= planar
 PROFILE_STEPS ?= 400
 
-bench: engine      ## benchmark: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (ratios per step); output with its stamp in $(BENCH_OUT)
-	$(PY) tools/bench_contact.py --workdir $(BENCH_WORKDIR) --out $(BENCH_OUT)
+bench: engine      ## benchmark, the study config/studies/bench.yaml: stock hooke/stiffness+history (constant mu) vs ours: constant mu, planar, rate-dependent, rate_state (ratios per step); stamped report results/bench/report.md, the tool's output copied to $(BENCH_OUT)
+	.venv/bin/snakemake --cores $(CORES) --configfile config/studies/bench.yaml
+	cp results/bench/bench_contact.txt $(BENCH_OUT)
 
 profile: engine    ## per-function shares of $(PROFILE_STEPS) planar shear steps (perf where it counts instructions, else callgrind; a few minutes), stamped, in $(PROFILE_OUT)
 	$(PY) tools/bench_contact.py --workdir $(BENCH_WORKDIR) --profile --models $(PROFILE_MODELS) --profile-steps $(PROFILE_STEPS) --out $(PROFILE_OUT)

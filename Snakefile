@@ -18,6 +18,9 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/dt_convergence.smk"
 include: "workflow/rules/diagnostics.smk"
+include: "workflow/rules/scaling.smk"
+include: "workflow/rules/shape.smk"
+include: "workflow/rules/bench.smk"
 
 
 report: "workflow/report/workflow.rst"

@@ -164,7 +164,7 @@ engine:
   integrator: planar           # rigid-body integrator: planar (fix multisphere/planar, our engine; serial) | multisphere (stock)
   mpi_ranks: 1                 # [-] serial runs; run several at once with --cores N
 
-# --- where every output goes (a diagnostics variant sets its own: config/diagnostics/) ---
+# --- where every output goes (a study sets its own, config/studies/; a study variant is <results>/<variant>/) ---
 results: results
 
 # --- job resources: the one place they are set (rules read them; the SLURM profile does not repeat them) ---

@@ -210,6 +210,33 @@ def cmd_diagnostics_summary(a) -> int:
     return 0
 
 
+def cmd_scaling_report(a) -> int:
+    """The scaling study's report over every scale's configuration (as the workflow made them)."""
+    from .studies.scaling_report import write_report
+
+    r = write_report(_cfg(a.configs), json.loads(a.stamp), a.bench, Path(a.outdir), Path(a.md), Path(a.html))
+    print(f"[scaling] {r['ran']} of {r['scales']} scales ran; report: {a.md}")
+    return 0
+
+
+def cmd_shape_report(a) -> int:
+    """The shape study's report over every block model's configuration (as the workflow made them)."""
+    from .studies.shape_study import write_study_report
+
+    s = write_study_report(_cfg(a.configs), a.size, Path(a.roughness_root), json.loads(a.stamp), a.bench,
+                           Path(a.md), Path(a.html), Path(a.json), a.campaign)
+    print(f"[shape] {len(s['models'])} models; report: {a.md}")
+    return 0
+
+
+def cmd_bench_report(a) -> int:
+    """The benchmark's stamped report from tools/bench_contact.py's output."""
+    from .studies.bench_report import write_bench_report
+
+    write_bench_report(Path(a.txt), json.loads(a.stamp), a.bench, Path(a.md), Path(a.html))
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="iceshear", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -291,6 +318,34 @@ def main(argv=None) -> int:
     for k in ("md", "html", "json"):
         s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_diagnostics_summary)
+
+    s = sub.add_parser("scaling-report", help="the scaling study's report (results/scaling/report.md)")
+    s.add_argument("--configs", required=True, help="JSON {scale: its configuration}")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    s.add_argument("--outdir", required=True, help="folder of the figures and scaling.csv")
+    for k in ("md", "html"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_scaling_report)
+
+    s = sub.add_parser("shape-report", help="the shape study's report (results/shape/report.md)")
+    s.add_argument("--configs", required=True, help="JSON {model: its configuration}")
+    s.add_argument("--size", default="large")
+    s.add_argument("--roughness-root", dest="roughness_root", required=True, help="the drag tests' root")
+    s.add_argument("--campaign", default=None, help="a campaign root: its drops against the bump period too")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html", "json"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_shape_report)
+
+    s = sub.add_parser("bench-report", help="the benchmark's report (results/bench/report.md)")
+    s.add_argument("--txt", required=True, help="tools/bench_contact.py's --out file")
+    s.add_argument("--bench", nargs="*", default=[], help="the Snakemake benchmark file of the benchmark job (CPU time)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_bench_report)
 
     a = p.parse_args(argv)
     return int(a.func(a) or 0)

@@ -10,7 +10,7 @@ import yaml
 from analysis.setup.checks import check_config
 from analysis.setup.specs import fig5_window
 from analysis.setup.config import merge_configs
-from analysis.studies.variants import variant_config
+from analysis.studies.variants import diagnostics_variants
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -35,8 +35,7 @@ DIAG = "config/studies/diagnostics.yaml"
 
 def diag_variant(name: str) -> dict:
     """A diagnostics variant's configuration as the workflow makes it (workflow/rules/diagnostics.smk)."""
-    study = merged(DIAG)
-    return variant_config(study, study["diagnostics"]["variants"][name], f"{study['results']}/{name}")
+    return diagnostics_variants(merged(DIAG))[name]
 
 
 def test_diagnostics_variants_are_valid_and_apart():

@@ -26,6 +26,7 @@ from analysis.setup.config import merge_configs
 from analysis.setup.jobs import pack_vars, shear_vars
 from analysis.setup.deck_param import BOTH, SHEAR, Param
 from analysis.setup.deck_registry import PARAMS, param
+from analysis.studies.variants import study_variants
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
@@ -278,10 +279,13 @@ def _configs():
     yield "config.yaml", base
     for f in sorted((ROOT / "config").rglob("*.yaml")):
         cfg = base
-        parent = f.parent.with_suffix(".yaml")          # config/scaling/x.yaml goes on config/scaling.yaml
+        parent = f.parent.with_suffix(".yaml")          # a config/<x>/y.yaml would go on config/<x>.yaml
         if f.parent != ROOT / "config" and parent.exists():
             cfg = merge_configs(cfg, yaml.safe_load(parent.read_text()))
-        yield str(f.relative_to(ROOT)), merge_configs(cfg, yaml.safe_load(f.read_text()) or {})
+        cfg = merge_configs(cfg, yaml.safe_load(f.read_text()) or {})
+        yield str(f.relative_to(ROOT)), cfg
+        for v, vc in study_variants(cfg).items():     # a study's variants (its scales, ...) as the workflow makes them
+            yield f"{f.relative_to(ROOT)}:{v}", vc
 
 
 def test_jobs_variables_are_byte_identical_to_before_the_registry():

@@ -414,10 +414,13 @@ def test_killed_workflow_resumes_shear_from_checkpoint(tmp_path):
 
 
 @needs_snakemake
-def test_snakemake_lint_has_only_the_answered_lint():
+@pytest.mark.parametrize("study", [None, "dt_convergence", "diagnostics", "scaling", "shape", "bench"])
+def test_snakemake_lint_has_only_the_answered_lint(study):
     """`snakemake --lint` reports nothing but the conda/container lint, which workflow/rules/common.smk
-    answers (the software is the project's venv and engine build)."""
-    p = subprocess.run([str(SNAKEMAKE), "--lint"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    answers (the software is the project's venv and engine build): the campaign's and every study's rules
+    (each study's rule file defines its rules for its own configuration only)."""
+    extra = ["--configfile", f"config/studies/{study}.yaml"] if study else []
+    p = subprocess.run([str(SNAKEMAKE), "--lint", *extra], cwd=ROOT, capture_output=True, text=True, timeout=300)
     kinds = {ln.strip() for ln in (p.stdout + p.stderr).splitlines() if ln.startswith("    * ")}
     assert kinds <= {"* Specify a conda environment or container for each rule.:"}, kinds
 

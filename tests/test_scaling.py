@@ -1,5 +1,6 @@
 """Scale rules of the scaling study (analysis/studies/scaling.py, docs/scaling.md) against analytic answers, the
-configurations they write (config/scaling/*.yaml), dt: auto, and a dry run of each configuration."""
+configurations they give each scale of config/studies/scaling.yaml, dt: auto, and the study's DAG (a dry run:
+every scale, the report; box4 through the SLURM profile)."""
 import math
 import subprocess
 import sys
@@ -12,22 +13,29 @@ from analysis.studies import scaling as SC
 from analysis.setup.config import ConfigError, merge_configs, resolve_auto_dt, size_dt, stable_dt
 from analysis.setup.checks import check_config
 from analysis.setup.jobs import pack_vars, shear_vars
+from analysis.studies.variants import scaling_variants, variant_config
 
 ROOT = Path(__file__).resolve().parent.parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
-sys.path.insert(0, str(ROOT / "tools"))
-import make_scaling_configs as MK  # noqa: E402
+STUDY = "config/studies/scaling.yaml"
 
-VARIANTS = sorted(p.stem for p in (ROOT / "config" / "scaling").glob("*.yaml"))
+
+def study() -> dict:
+    """config.yaml with the study's file merged over it, as given (before schema defaults)."""
+    return merge_configs(yaml.safe_load((ROOT / "config.yaml").read_text()), yaml.safe_load((ROOT / STUDY).read_text()))
+
+
+VARIANTS = sorted(study()["scales"])
 
 
 def base() -> dict:
-    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
-    return merge_configs(cfg, yaml.safe_load((ROOT / "config" / "scaling.yaml").read_text()))
+    """The study's configuration without its study keys: what the scale rules scale."""
+    return variant_config(study(), {}, "results/scaling")
 
 
 def variant(name: str) -> dict:
-    return merge_configs(base(), yaml.safe_load((ROOT / "config" / "scaling" / f"{name}.yaml").read_text()))
+    """A scale's configuration as the workflow makes it (workflow/rules/scaling.smk)."""
+    return scaling_variants(study())[name]
 
 
 # ----------------------------------------------------------------------------- the rules, analytically
@@ -143,9 +151,14 @@ def test_bad_load_rule_is_refused():
 
 
 # ----------------------------------------------------------------------------- the configurations
-def test_configs_are_the_rules_output():
-    assert MK.main(["--check"]) == 0
-    assert set(VARIANTS) == set(MK.VARIANTS)
+def test_the_study_has_every_scale_and_box4_is_planned():
+    scales = study()["scales"]
+    assert set(scales) == {"s1", "block5", "block25", "block5v", "block25v", "box2", "box4"}
+    assert [n for n, s in scales.items() if s.get("planned")] == ["box4"]
+    for n, s in scales.items():
+        o = SC.scale_overrides(base(), s)
+        assert o["scaling"]["series"] == s["series"] and o["scaling"]["load_rule"] == SC.SERIES_LOAD[s["series"]]
+        assert ("seeds" in o) == ("seeds" in s)
 
 
 @pytest.mark.parametrize("name", VARIANTS)
@@ -177,16 +190,32 @@ def test_campaign_deck_variables_are_unchanged_by_the_new_keys():
 
 
 @pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
-@pytest.mark.parametrize("name", VARIANTS)
-def test_dry_run_of_each_config(name):
-    cfg = variant(name)
-    p = subprocess.run([str(SNAKEMAKE), "-n", "--cores", "2", "--forceall", "--configfile", "config/scaling.yaml",
-                        f"config/scaling/{name}.yaml"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+def test_dry_run_of_the_study_is_every_scale_and_the_report():
+    """One command: every scale not planned (its packings and shears under its own root), then the report."""
+    p = subprocess.run([str(SNAKEMAKE), "-n", "--cores", "2", "--forceall", "--configfile", STUDY],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     counts = {ln.split()[0]: int(ln.split()[1]) for ln in p.stdout.splitlines()
               if len(ln.split()) == 2 and ln.split()[1].isdigit()}
-    assert counts["shear"] == len(cfg["cases"]) * len(cfg["seeds"]) and counts["pack"] == len(cfg["seeds"])
-    assert f"results/scaling/{name}/report/report.md" in p.stdout and " results/shear/" not in p.stdout
+    for name in VARIANTS:
+        cfg, r = variant(name), f"scale_{name}"
+        if study()["scales"][name].get("planned"):
+            assert f"{r}_shear" not in counts, name
+            continue
+        assert counts[f"{r}_shear"] == len(cfg["cases"]) * len(cfg["seeds"]) and counts[f"{r}_pack"] == len(cfg["seeds"])
+        assert f"results/scaling/{name}/tables/runs.csv" in p.stdout and f"{r}_report" not in counts
+    assert counts["scaling_report"] == 1 and "results/scaling/report.md" in p.stdout and " results/shear/" not in p.stdout
+
+
+def test_report_of_scales_that_have_not_run_is_stamped_and_lists_them(tmp_path):
+    from analysis.studies.scaling_report import write_report
+
+    cfgs = {n: {**variant(n), "results": str(tmp_path / n)} for n in VARIANTS}
+    stamp = {"commit": "abc123", "config_hash": "feedbeef", "command": "snakemake --cores 2"}
+    r = write_report(cfgs, stamp, [], tmp_path / "report", tmp_path / "report.md", tmp_path / "report.html")
+    md = (tmp_path / "report.md").read_text()
+    assert r == {"ran": 0, "scales": len(VARIANTS)} and all(s in md for s in stamp.values())
+    assert md.count("| not run |") == len(VARIANTS) and (tmp_path / "report" / "scaling.csv").exists()
 
 
 # ----------------------------------------------------------------------------- the report's pure parts
@@ -221,8 +250,8 @@ def test_box4_plan_through_the_slurm_profile_asks_for_its_runtime():
     # box4 does not fit on 2 cores: it runs through profiles/slurm, each shear asking for the config's
     # resources.shear (720 min, docs/scaling.md's estimate with margin), each packing resources.pack
     cfg = variant("box4")
-    p = subprocess.run([str(SNAKEMAKE), "-n", "--forceall", "--profile", "profiles/slurm", "--configfile",
-                        "config/scaling.yaml", "config/scaling/box4.yaml"], cwd=ROOT, capture_output=True, text=True,
+    p = subprocess.run([str(SNAKEMAKE), "-n", "--forceall", "--profile", "profiles/slurm", "--configfile", STUDY,
+                        "--", "results/scaling/box4/tables/runs.csv"], cwd=ROOT, capture_output=True, text=True,
                        timeout=300)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     shear = cfg["resources"]["shear"]

@@ -1,6 +1,10 @@
-"""The shape study's report (analysis/studies/shape_report.py): its judgements on known inputs, and the
-study's config files load, validate and give each model its own output root."""
+"""The shape study's report (analysis/studies/shape_report.py, shape_study.py): its judgements on known inputs;
+the study's configuration gives each model a valid configuration with its own output root; the study's DAG
+(a dry run: every model's campaign and drag tests, the report)."""
+import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -9,8 +13,18 @@ import yaml
 
 from analysis.studies import shape_report as SR
 from analysis.setup.checks import check_config
+from analysis.setup.config import merge_configs
+from analysis.studies.variants import shape_variants
 
 ROOT = Path(__file__).resolve().parent.parent
+STUDY = "config/studies/shape.yaml"
+SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+
+
+def models() -> dict[str, dict]:
+    """Each block model's configuration as the workflow makes it (workflow/rules/shape.smk)."""
+    load = lambda p: yaml.safe_load((ROOT / p).read_text()) or {}  # noqa: E731
+    return shape_variants(merge_configs(load("config.yaml"), load(STUDY)))
 
 
 def iv(point, lo, hi, n=3):
@@ -60,45 +74,58 @@ def test_dependence_on_the_model():
     assert few["finding1"]["depends"] is None and not few["finding1"]["verdicts_differ"]
 
 
-@pytest.mark.parametrize("model", sorted(p.stem for p in (ROOT / "config" / "shape").glob("*.yaml")))
+@pytest.mark.parametrize("model", ["clump", "smooth", "superquadric"])
 def test_shape_configs_validate_with_their_own_root(model):
-    load = lambda p: yaml.safe_load((ROOT / p).read_text()) or {}  # noqa: E731
-    cfg = SR.variant_config(load("config.yaml"), load("config/shape.yaml"), load(f"config/shape/{model}.yaml"))
+    cfg = models()[model]
     check_config(cfg)
     assert cfg["results"] == f"results/shape/{model}" and cfg["sizes"] == ["large"] and len(cfg["seeds"]) >= 3
-    assert SR.block_model_of(cfg, "large") in ("clump", "superquadric")
+    assert SR.block_model_of(cfg, "large") in ("clump", "superquadric") and "shape" not in cfg
 
 
 def test_the_smooth_model_is_smoother_than_today_s():
-    load = lambda p: yaml.safe_load((ROOT / p).read_text()) or {}  # noqa: E731
-    shapes = {m: SR.template_shape(SR.variant_config(load("config.yaml"), load("config/shape.yaml"),
-                                                     load(f"config/shape/{m}.yaml")), "large")
-              for m in ("clump", "smooth")}
+    shapes = {m: SR.template_shape(models()[m], "large") for m in ("clump", "smooth")}
     c, s = shapes["clump"], shapes["smooth"]
     assert c["nsph"] == 8 and s["nsph"] == 24
     assert s["bump_long"] < c["bump_long"] / 3 and s["nesting_deg_long"] < c["nesting_deg_long"]
     assert abs(s["area_error"]) < abs(c["area_error"])
     # the bump period of today's clump: the sphere spacing along the long side, (b - d) / (m - 1)
-    clump = SR.variant_config(load("config.yaml"), load("config/shape.yaml"), load("config/shape/clump.yaml"))
-    assert SR.bump_period(clump, "large") == pytest.approx((0.06 - 0.08 / 3) / 3, rel=1e-12)
+    assert SR.bump_period(models()["clump"], "large") == pytest.approx((0.06 - 0.08 / 3) / 3, rel=1e-12)
 
 
-def test_the_study_command_writes_a_report_from_what_has_run(tmp_path):
-    """`tools/shape_study.py --report-only` (no engine): the report and its JSON summary are written,
-    with every section, whatever has run so far (here: no drag test in an empty roughness root)."""
-    import subprocess
-    import sys
-    out = tmp_path / "report.md"
-    p = subprocess.run([sys.executable, str(ROOT / "tools" / "shape_study.py"), "--report-only", "--models", "clump",
-                        "smooth", "--roughness-root", str(tmp_path / "rough"), "--out", str(out)],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr[-3000:]
-    md = out.read_text()
+def test_the_report_command_writes_a_stamped_report_from_what_has_run(tmp_path):
+    """`iceshear shape-report` (the rule shape_report; no engine): the report and its JSON summary are written,
+    stamped, with every section, whatever has run so far (here: nothing, an empty roughness root)."""
+    from analysis.cli import main
+
+    cfgs = {m: {**c, "results": str(tmp_path / m)} for m, c in models().items() if m in ("clump", "smooth")}
+    stamp = {"commit": "abc123", "config_hash": "feedbeef", "command": "snakemake --cores 2"}
+    out = {k: tmp_path / f"report.{k}" for k in ("md", "html", "json")}
+    assert main(["shape-report", "--configs", json.dumps(cfgs), "--roughness-root", str(tmp_path / "rough"),
+                 "--stamp", json.dumps(stamp), *[a for k, p in out.items() for a in (f"--{k}", str(p))]]) == 0
+    md = out["md"].read_text()
     for section in ("## The block models", "## Roughness", "## Cost per run", "## Energy books", "## Findings per block model",
-                    "## Do the sawtooth's force drops come at the bump period?"):
+                    "## Do the sawtooth's force drops come at the bump period?", "abc123", "feedbeef"):
         assert section in md
     assert "| smooth | clump | perimeter | 24 |" in md
-    assert out.with_suffix(".json").exists()
+    assert json.loads(out["json"].read_text())["stamp"] == stamp
+
+
+@pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
+def test_dry_run_of_the_study_is_every_model_its_drag_tests_and_the_report():
+    """One command, no tool starting Snakemake: each model's campaign to its findings, its drag tests (the
+    superquadric model's by the superquadric build), then the report."""
+    p = subprocess.run([str(SNAKEMAKE), "-n", "-p", "--cores", "2", "--forceall", "--configfile", STUDY],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    counts = {ln.split()[0]: int(ln.split()[1]) for ln in p.stdout.splitlines()
+              if len(ln.split()) == 2 and ln.split()[1].isdigit()}
+    study = yaml.safe_load((ROOT / STUDY).read_text())
+    for m, cfg in models().items():
+        assert counts[f"shape_{m}_shear"] == len(cfg["seeds"]) * len(cfg["cases"]) and counts[f"shape_{m}_metrics"] == 1
+        assert f"shape_{m}_report" not in counts
+    assert counts["shape_drag"] == len(models()) * len(study["shape"]["drags"])
+    assert "bin/liggghts-superquadric -in inputs/roughness/drag.in -var block_model superquadric" in p.stdout
+    assert counts["shape_report"] == 1 and "results/shape/report.md" in p.stdout
 
 
 def test_energy_closure_reads_the_runs_table(tmp_path):

@@ -35,6 +35,10 @@ from typing import Any
 from ..setup.config import block_geometry, size_dt
 
 LOAD_RULES = ("constant", "lithostatic")
+# a scale's series -> its loading rule: the block series scale sigma_n with rho g H (lithostatic); the box
+# series keep the paper's sigma_n (issue 16: "the same blocks in boxes of 2x and 4x the paper's L and H ... at
+# the same sigma_n")
+SERIES_LOAD = {"reference": "lithostatic", "block": "lithostatic", "block_speed": "lithostatic", "box": "constant"}
 
 # deck default of the rest criterion (inputs/lib/vars.in ke_block) and the engine's default force bins
 # (fix contact/energy fbins, docs/commands/fix_contact_energy.md)
@@ -141,3 +145,17 @@ def run_cost(config: dict, size: str) -> dict:
 
 
 PHI_EST = 0.87    # inputs/lib/vars.in phi_est: the deck's block count is floor(phi_est L H / block area)
+
+
+def scale_overrides(base: dict, spec: dict) -> dict:
+    """The keys one scale of the study changes over ``base`` (config/studies/scaling.yaml, ``scales.<name>``:
+    series, block, box, speed factors; optional seeds and resources): :func:`scaled_config` with the
+    series' loading rule, the series named, the scale's seeds and resources."""
+    series = spec["series"]
+    out = scaled_config(base, block=spec.get("block", 1), box=spec.get("box", 1), speed=spec.get("speed", 1),
+                        load=SERIES_LOAD[series])
+    out["scaling"]["series"] = series
+    for k in ("seeds", "resources"):
+        if k in spec:
+            out[k] = spec[k]
+    return out

@@ -1,7 +1,8 @@
 """Scaling report (issue 16, docs/scaling.md): findings 1-3, the low-speed energy share, tau/sigma_n and
-the cost of every scaling configuration that ran (config/scaling/*.yaml), against scale.
+the cost of every scale of the scaling study that ran (config/studies/scaling.yaml, ``scales``), against scale.
 
-    .venv/bin/python -m analysis.studies.scaling_report            # -> results/scaling/report/scaling.{md,html}, fig_*.png
+The study's report rule (workflow/rules/scaling.smk, ``iceshear scaling-report``) passes each scale's
+configuration as the workflow made it -> results/scaling/report.{md,html}, report/scaling.csv, report/fig_*.png.
 
 Each configuration's output root holds the campaign's own tables (tables/runs.csv, pack/, shear/,
 benchmarks/); the findings and their bootstrap intervals over seeds are computed by the main report's
@@ -11,37 +12,31 @@ the configuration's own report shows. Compute functions return tables; the figur
 """
 from __future__ import annotations
 
-import argparse
 import math
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from ..readers.io import write_text
 from ..report.markdown import finite_number, markdown_table, markdown_to_html
-from ..setup.config import case_style, merge_configs, size_dt
+from ..report.stamp import benchmark_cost, cost_lines, stamp_lines
+from ..setup.config import case_style, size_dt
 from ..setup.specs import findings_spec
 from ..tables.findings import findings, force_ratio_key, log_distance_key, sawtooth_ratio, sawtooth_ratio_key
 from .scaling import run_cost
 from .scaling_figures import SERIES_LABELS, draw_figures
 
-REPO = Path(__file__).resolve().parents[2]
 LOOP_RE = re.compile(r"^Loop time of (\S+) on \d+ procs for (\d+) steps")
 
 
 # ----------------------------------------------------------------------------- reading
-def scaling_configs(repo: Path = REPO) -> dict[str, dict]:
-    """name -> merged configuration (config.yaml, config/scaling.yaml, config/scaling/<name>.yaml)."""
-    base = yaml.safe_load((repo / "config.yaml").read_text())
-    base = merge_configs(base, yaml.safe_load((repo / "config" / "scaling.yaml").read_text()))
-    cfgs = {p.stem: merge_configs(base, yaml.safe_load(p.read_text()))
-            for p in sorted((repo / "config" / "scaling").glob("*.yaml"))}
-    order = lambda kv: (list(SERIES_LABELS).index((kv[1].get("scaling") or {}).get("series", "reference")),  # noqa: E731
-                        (kv[1].get("scaling") or {}).get("block_factor", 1) * (kv[1].get("scaling") or {}).get("box_factor", 1))
+def ordered_configs(cfgs: dict[str, dict]) -> dict[str, dict]:
+    """The scales' configurations by series (the reference first) and then by scale."""
+    sc = lambda c: c.get("scaling") or {}  # noqa: E731
+    order = lambda kv: (list(SERIES_LABELS).index(sc(kv[1]).get("series", "reference")),  # noqa: E731
+                        sc(kv[1]).get("block_factor", 1) * sc(kv[1]).get("box_factor", 1))
     return dict(sorted(cfgs.items(), key=order))
 
 
@@ -246,7 +241,7 @@ def build_markdown(points: list[dict], config: dict, figures: dict[str, str], pl
     lab = lambda c: case_style(config, c)["label"]  # noqa: E731
     ran = [p for p in points if p["ran"]]
     out = ["# Scaling of the findings with the number of blocks and with block size", "",
-           "Issue 16; scale rules, loading rule and time step: [docs/scaling.md](../../../docs/scaling.md). "
+           "Issue 16; scale rules, loading rule and time step: [docs/scaling.md](../../docs/scaling.md). "
            "Intervals are 95 % paired bootstrap intervals over seeds (analysis/measures/stats.py, as in the main report); "
            "τ/σ is mean ± standard deviation over seeds. Configurations that have not run are listed as such.", ""]
     out += ["## Scales", ""]
@@ -337,30 +332,25 @@ def closing_notes(ran: list[dict], sp: dict, lab) -> list[str]:
 
 
 # ----------------------------------------------------------------------------- command
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="scaling report over config/scaling/*.yaml (docs/scaling.md)")
-    ap.add_argument("--out", default="results/scaling/report", help="output folder (default %(default)s)")
-    a = ap.parse_args(argv)
-    cfgs = scaling_configs()
+def write_report(cfgs: dict[str, dict], stamp: dict, bench: list[str], outdir: Path, md_path: Path,
+                 html_path: Path) -> dict:
+    """The report over every scale (``cfgs``: name -> configuration; a scale whose root has no runs table is
+    listed as not run): tables, figures and scaling.csv into ``outdir``, the stamped Markdown and HTML."""
+    cfgs = ordered_configs(cfgs)
     points = []
     for name, cfg in cfgs.items():
-        runs = run_table(REPO / cfg["results"], cfg)
-        p = scale_point(name, cfg, runs)
+        p = scale_point(name, cfg, run_table(Path(cfg["results"]), cfg))
         p["seeds_planned"], p["cases"] = list(cfg["seeds"]), list(cfg["cases"])
         points.append(p)
-    out = REPO / a.out
-    out.mkdir(parents=True, exist_ok=True)
+    outdir.mkdir(parents=True, exist_ok=True)
     table = scaling_table(points)
-    table.to_csv(out / "scaling.csv", index=False)
+    table.to_csv(outdir / "scaling.csv", index=False)
     any_cfg = next(iter(cfgs.values()))
-    figs = draw_figures(table, points, any_cfg, out)
-    plan = box_plan(points)
-    md = build_markdown(points, any_cfg, figs, plan)
-    write_text(md, out / "scaling.md")
-    write_text(markdown_to_html(md, "iceshear scaling report"), out / "scaling.html")
-    print(f"[scaling] {sum(p['ran'] for p in points)} of {len(points)} configurations ran; report: {out / 'scaling.md'}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    rel = Path(outdir).resolve().relative_to(Path(md_path).resolve().parent)
+    figs = {k: str(rel / v) for k, v in draw_figures(table, points, any_cfg, outdir).items()}
+    md = build_markdown(points, any_cfg, figs, box_plan(points)).split("\n")
+    kinds = [(f"{n}: {k}", f"/{n}/benchmarks/{k}/") for n in cfgs for k in ("pack", "shear")]
+    md = md[:2] + stamp_lines(stamp) + md[2:] + [""] + cost_lines(benchmark_cost(bench) if bench else None, kinds)
+    write_text("\n".join(md), md_path)
+    write_text(markdown_to_html("\n".join(md), "iceshear scaling report"), html_path)
+    return {"ran": sum(p["ran"] for p in points), "scales": len(points)}

@@ -1,7 +1,7 @@
 """The shape study's report: do the findings depend on the block model? (docs/shape.md)
 
-Inputs per block model (one variant file of config/shape/, merged over config.yaml and
-config/shape.yaml): its campaign root (``results`` key: metrics/findings.json, tables/runs.csv,
+Inputs per block model (one entry of ``shape.models`` in config/studies/shape.yaml, merged over the study's
+configuration: analysis.studies.variants.shape_variants): its campaign root (``results`` key: metrics/findings.json, tables/runs.csv,
 pack/<size>/seed<k>/pack_info.csv, benchmarks/shear/...tsv, shear/.../timeseries.csv) and its roughness
 drag runs (<roughness_root>/<size>/<model>/<bed>/mu<mu>/drag.csv). Pure functions build the rows;
 :func:`build_markdown` words them; :func:`write_report` writes. The findings' numbers and intervals are
@@ -21,7 +21,7 @@ from ..measures import metrics as M
 from ..measures.roughness import drop_alignment, roughness_of_table
 from ..report.campaign import finding_titles
 from ..report.markdown import interval_cell, markdown_table, number
-from ..setup.config import block_geometry, merge_configs
+from ..setup.config import block_geometry
 from ..setup.geometry import shape_metrics
 from ..setup.specs import findings_spec
 from ..tables.findings import force_ratio_key, sawtooth_ratio, sawtooth_ratio_key
@@ -31,14 +31,6 @@ BIG_DROP = 0.2               # [-] a "big" drop (a sawtooth tooth) is at least t
 
 
 # ----------------------------------------------------------------------------- inputs
-def variant_config(base: dict, *overrides: dict) -> dict:
-    """config.yaml merged with the study's base and a variant, as Snakemake merges --configfile."""
-    out = base
-    for o in overrides:
-        out = merge_configs(out, o or {})
-    return out
-
-
 def block_model_of(config: dict, size: str) -> str:
     """block_sizes.<size>.block_model (clump unless a variant names another model)."""
     return str((config["block_sizes"][size] or {}).get("block_model") or "clump")

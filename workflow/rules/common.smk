@@ -22,10 +22,9 @@ from analysis.setup.config import (ConfigError, block_blockiness, block_layout, 
 from analysis.setup.checks import check_config
 from analysis.setup.specs import specimen_selection
 from analysis.setup.jobs import pack_vars, shear_vars
-from analysis.studies.variants import variant_config
 
 # the configuration as given (config.yaml + --configfile files + --config), before the schema's defaults and
-# dt: auto are filled in: the base of a study's variants (variant_config(RAW_CONFIG, ...), variant_module below)
+# dt: auto are filled in: the base of a study's variants (analysis.studies.variants, variant_module below)
 RAW_CONFIG = copy.deepcopy(config)
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
@@ -151,7 +150,7 @@ def study_target(wc=None):
 # variant's keys merged over it and its own output root; its rules are used under the prefix `<name>_`
 # (all but `all` and the engine builds, so every variant's jobs use this workflow's engine). The variant's
 # configuration is checked and validated like any other (the module runs common.smk). The keys that make a
-# study (analysis.studies.variants.STUDY_KEYS) are dropped from it (variant_config), so a variant is a plain campaign.
+# study (analysis.studies.variants.STUDY_KEYS) are dropped from it, so a variant is a plain campaign.
 
 
 def variant_module(name: str, cfg: dict) -> str:

@@ -6,12 +6,13 @@
 #
 # Defined for the study's configuration only (`study: diagnostics`).
 if config.get("study") == "diagnostics":
+    from analysis.studies.variants import diagnostics_variants
+
     DIAG = config["diagnostics"]
     DIAG_VARIANTS = DIAG["variants"]
 
     # one module per variant: its rules are diag_<variant>_<rule>, its outputs under {RES}/<variant>/
-    DIAG_PREFIX = {v: variant_module(f"diag_{rule_name(v)}", variant_config(RAW_CONFIG, o, f"{RES}/{v}"))
-                   for v, o in DIAG_VARIANTS.items()}
+    DIAG_PREFIX = {v: variant_module(f"diag_{rule_name(v)}", c) for v, c in diagnostics_variants(RAW_CONFIG).items()}
 
     rule diagnostics_report:
         input:

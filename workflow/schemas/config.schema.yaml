@@ -267,7 +267,7 @@ properties:
       mpi_ranks: {type: integer, minimum: 1}
     additionalProperties: false
   scaling:
-    # what a scaling configuration (config/scaling/) scaled, read by the scaling report; no effect on a run
+    # what a scale of the scaling study (config/studies/scaling.yaml) scaled, read by the scaling report; no effect on a run
     type: object
     properties:
       series: {type: string}
@@ -296,6 +296,56 @@ properties:
       drive: {type: array, items: {type: string}, description: "the drive-speed sweep's variants"}
       damping: {type: array, items: {type: string}, description: "the damping sweep's variants"}
     additionalProperties: false
+  scales:
+    # the scaling study (config/studies/scaling.yaml, workflow/rules/scaling.smk): each scale is the campaign with
+    # the keys analysis.studies.scaling.scale_overrides gives it, in {results}/<scale>/
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+    additionalProperties:
+      type: object
+      required: [series]
+      properties:
+        series: {type: string, enum: [reference, block, block_speed, box]}
+        block: {$ref: "#/definitions/positive"}
+        box: {$ref: "#/definitions/positive"}
+        speed: {$ref: "#/definitions/positive"}
+        seeds: {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
+        resources: {type: object}
+        planned: {type: boolean, description: "not part of the study's target (a cluster's job); the report reads it once it ran"}
+      additionalProperties: false
+  shape:
+    # the shape study (config/studies/shape.yaml, workflow/rules/shape.smk): each block model is the campaign with
+    # its keys merged over the study's configuration, in {results}/<model>/, plus the roughness drag tests
+    type: object
+    required: [models]
+    properties:
+      size: {type: string, default: large, description: "the block size of the drag tests and the report"}
+      drags:
+        type: array
+        items:
+          type: array
+          prefixItems: [{type: string, enum: [fixed, free, none]}, {type: number, minimum: 0}]
+          minItems: 2
+          maxItems: 2
+        description: "the drag tests of every model: [bed, mu]"
+      campaign: {type: [string, "null"], default: null, description: "a campaign root whose drops the report also tests against the bump period"}
+      models:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
+        additionalProperties: {type: object, not: {anyOf: [{required: [results]}, {required: [study]}]}}
+    additionalProperties: false
+  bench:
+    # the benchmark (config/studies/bench.yaml, workflow/rules/bench.smk): tools/bench_contact.py as a rule
+    type: object
+    properties:
+      args:
+        type: array
+        items: {type: string}
+        default: []
+        description: "extra options of tools/bench_contact.py (its --help)"
+    additionalProperties: false
   dt_convergence:
     # the time-step convergence study (config/studies/dt_convergence.yaml, workflow/rules/dt_convergence.smk):
     # every packing of `sizes` x `seeds` sheared with every case of `cases` at each factor x block_sizes.<size>.dt
@@ -312,7 +362,7 @@ properties:
   results:
     type: string
     default: results
-    description: root folder of every output (a diagnostics variant sets its own, config/diagnostics/)
+    description: root folder of every output (a study sets its own, config/studies/; a study variant runs in <results>/<variant>/)
   resources:
     type: object
     required: [default]

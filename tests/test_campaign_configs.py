@@ -102,3 +102,40 @@ def test_stats_dry_run_writes_under_its_own_root():
               if len(ln.split()) == 2 and ln.split()[1].isdigit()}
     assert counts["shear"] == 32 and counts["pack"] == 8
     assert "results/stats/report/report.md" in p.stdout and "results/shear/" not in p.stdout
+
+
+# ----------------------------------------------------------------------------- the CI box end to end
+DIAG_CI = [DIAG, "config/studies/diagnostics_ci.yaml"]
+
+
+@pytest.mark.campaign
+@pytest.mark.skipif(not SNAKEMAKE.exists(), reason=f"no snakemake next to {sys.executable}")
+@pytest.mark.skipif(not (ROOT / "bin" / "liggghts").exists(), reason="bin/liggghts missing: bash engine/build.sh")
+def test_diagnostics_ci_study_end_to_end(tmp_path):
+    """The CI box of the diagnostics study on the real engine: one command runs every variant (a module of the
+    workflow) and writes the stamped report; each variant's runs carry its own keys."""
+    import json
+
+    import pandas as pd
+    from test_pipeline import copy_tree
+
+    work = copy_tree(tmp_path / "repo")
+    subprocess.run(["git", "init", "-q"], cwd=work, check=True)      # the stamp reads the commit of the tree
+    subprocess.run(["git", "-c", "user.email=t@t", "-c", "user.name=t", "commit", "-q", "--allow-empty", "-m", "t"],
+                   cwd=work, check=True)
+    cmd = [str(SNAKEMAKE), "--cores", "2", "--configfile", *DIAG_CI]
+    p = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=1800)
+    assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-4000:]
+    study = merged(*DIAG_CI)
+    res = work / study["results"]
+    out = json.loads((res / "diagnostics.json").read_text())
+    md = (res / "report.md").read_text()
+    assert out["stamp"]["command"] == " ".join(["snakemake", *cmd[1:]]) and out["stamp"]["config_hash"] in md
+    assert out["variants"] == list(study["diagnostics"]["variants"]) and "## Cost" in md
+    for v, cfg in diagnostics_variants(study).items():
+        runs = pd.read_csv(res / v / "tables" / "runs.csv")
+        assert len(runs) == len(study["cases"]) * len(study["seeds"]), v
+        state = json.loads((res / v / "shear" / "large" / "seed1" / "ratedep" / "run_state.json").read_text())["variables"]
+        assert float(state["v_shear"]) == pytest.approx(cfg["loading"]["shear_velocity"]), v
+        assert state["tdamp"] == ("off" if v == "tdamp_off" else "on") and float(state["zeta"]) == pytest.approx(
+            cfg["material"]["damping_ratio"]), v

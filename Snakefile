@@ -3,6 +3,8 @@
 #
 #   snakemake --cores 2                                   # the campaign (config.yaml)
 #   snakemake --cores 2 --configfile config/ci.yaml       # the tiny CI campaign
+#   snakemake --cores 2 --configfile config/studies/<study>.yaml   # a study: its target, its rule file
+#                                                         # workflow/rules/<study>.smk (docs/pipeline.md, Studies)
 #   snakemake --profile profiles/slurm                    # on a SLURM cluster
 #   snakemake --report results/report/snakemake.html      # Snakemake's report of a finished campaign
 from snakemake.utils import min_version

@@ -153,13 +153,12 @@ def study_target(wc=None):
 # study (analysis.studies.variants.STUDY_KEYS) are dropped from it, so a variant is a plain campaign.
 
 
-def variant_module(name: str, cfg: dict) -> str:
+def variant_module(name: str, cfg: dict) -> None:
     """Register the campaign workflow with configuration ``cfg`` as module ``name`` and use its rules as
-    ``<name>_<rule>``; returns the prefix."""
+    ``<name>_<rule>``."""
     workflow.module(name, snakefile=workflow.main_snakefile, config=cfg)
     workflow.userule(rules=["*"], from_module=name, exclude_rules=["all", "engine", "engine_superquadric"],
                      name_modifier=f"{name}_*")(lambda: None)
-    return f"{name}_"
 
 
 def rule_name(text: str) -> str:

@@ -12,7 +12,8 @@ if config.get("study") == "diagnostics":
     DIAG_VARIANTS = DIAG["variants"]
 
     # one module per variant: its rules are diag_<variant>_<rule>, its outputs under {RES}/<variant>/
-    DIAG_PREFIX = {v: variant_module(f"diag_{rule_name(v)}", c) for v, c in diagnostics_variants(RAW_CONFIG).items()}
+    for _v, _c in diagnostics_variants(RAW_CONFIG).items():
+        variant_module(f"diag_{rule_name(_v)}", _c)
 
     rule diagnostics_report:
         input:

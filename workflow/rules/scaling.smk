@@ -13,7 +13,8 @@ if config.get("study") == "scaling":
     # each scale's configuration: the rules applied to the study's configuration as given (RAW_CONFIG)
     SCALE_CFGS = scaling_variants(RAW_CONFIG)
     SCALE_REPORT_CFGS = json.dumps(SCALE_CFGS)        # as given, before the modules fill their defaults in
-    SCALE_PREFIX = {n: variant_module(f"scale_{rule_name(n)}", c) for n, c in SCALE_CFGS.items()}
+    for _n, _c in SCALE_CFGS.items():
+        variant_module(f"scale_{rule_name(_n)}", _c)
     # the scales the report waits for: every one not planned, and a planned one once its runs table exists
     SCALES_IN = [n for n, s in SCALES.items()
                  if not s.get("planned") or Path(f"{RES}/{n}/tables/runs.csv").exists()]

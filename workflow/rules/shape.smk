@@ -12,7 +12,8 @@ if config.get("study") == "shape":
     SHAPE = config["shape"]
     SHAPE_CFGS = shape_variants(RAW_CONFIG)
     SHAPE_REPORT_CFGS = json.dumps(SHAPE_CFGS)        # as given, before the modules fill their defaults in
-    SHAPE_PREFIX = {m: variant_module(f"shape_{rule_name(m)}", c) for m, c in SHAPE_CFGS.items()}
+    for _m, _c in SHAPE_CFGS.items():
+        variant_module(f"shape_{rule_name(_m)}", _c)
     ROUGH = f"{RES}/roughness"
     DRAG = f"{ROUGH}/{{size}}/{{model}}/{{bed}}/mu{{mu}}"
     SHAPE_SIZE = SHAPE.get("size", "large")

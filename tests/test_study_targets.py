@@ -107,3 +107,12 @@ def test_bench_report_is_stamped_and_quotes_the_tool_s_output(tmp_path):
     md = (tmp_path / "r.md").read_text()
     assert all(v in md for v in stamp.values()) and "ours/stock per step: 1.10" in md
     assert "## Cost" in md and "1.75e+03" in md         # the job's CPU s from its benchmark file
+
+
+@needs_snakemake
+def test_a_variant_s_configuration_is_validated_like_any_other(tmp_path):
+    """A study's variant is checked by the schema (and check_config) before any job: a misspelt key stops the run."""
+    over = tmp_path / "bad.yaml"
+    over.write_text(yaml.safe_dump({"diagnostics": {"variants": {"bad": {"loading": {"shear_speed": 0.01}}}}}))
+    p = dry_run("--configfile", "config/studies/diagnostics.yaml", str(over))
+    assert p.returncode != 0 and "shear_speed" in p.stdout + p.stderr

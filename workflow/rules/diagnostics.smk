@@ -11,16 +11,19 @@ if config.get("study") == "diagnostics":
     DIAG = config["diagnostics"]
     DIAG_VARIANTS = DIAG["variants"]
 
+    DIAG_CFGS = diagnostics_variants(RAW_CONFIG)     # each variant's configuration
+    # the benchmark files of each variant's packings and shears (its own sizes, seeds and cases)
+    DIAG_BENCH = [f"{RES}/{v}/benchmarks/{kind}" for v, c in DIAG_CFGS.items()
+                  for kind in [f"pack/{s}/seed{k}.tsv" for s in c["sizes"] for k in c["seeds"]]
+                  + [f"shear/{s}/seed{k}/{case}.tsv" for s in c["sizes"] for k in c["seeds"] for case in c["cases"]]]
     # one module per variant: its rules are diag_<variant>_<rule>, its outputs under {RES}/<variant>/
-    for _v, _c in diagnostics_variants(RAW_CONFIG).items():
+    for _v, _c in DIAG_CFGS.items():
         variant_module(f"diag_{rule_name(_v)}", _c)
 
     rule diagnostics_report:
         input:
             runs=[f"{RES}/{v}/tables/runs.csv" for v in DIAG_VARIANTS],
-            bench=[f"{RES}/{v}/benchmarks/{kind}" for v in DIAG_VARIANTS
-                   for kind in [f"pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
-                   + [f"shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv" for r in runs()]],
+            bench=DIAG_BENCH,
         output:
             md=f"{RES}/report.md",
             html=report(f"{RES}/report.html", caption="../report/diagnostics.rst", category="diagnostics"),

@@ -3,6 +3,8 @@
 #
 #   snakemake --cores 2                                   # the campaign (config.yaml)
 #   snakemake --cores 2 --configfile config/ci.yaml       # the tiny CI campaign
+#   snakemake --cores 2 --configfile config/studies/<study>.yaml   # a study: its target, its rule file
+#                                                         # workflow/rules/<study>.smk (docs/pipeline.md, Studies)
 #   snakemake --profile profiles/slurm                    # on a SLURM cluster
 #   snakemake --report results/report/snakemake.html      # Snakemake's report of a finished campaign
 from snakemake.utils import min_version
@@ -17,13 +19,17 @@ include: "workflow/rules/engine.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/dt_convergence.smk"
+include: "workflow/rules/diagnostics.smk"
+include: "workflow/rules/scaling.smk"
+include: "workflow/rules/shape.smk"
+include: "workflow/rules/bench.smk"
 
 
 report: "workflow/report/workflow.rst"
 
 
+# the default target: the files of the configuration's study (key `study`, config/studies/<study>.yaml; without
+# it the campaign), as the study's rule file registered them in STUDY_TARGETS (common.smk)
 rule all:
     input:
-        # a study's configuration (config/studies/, key `study`) makes the study's report instead
-        rules.dt_convergence.input if config.get("study") == "dt_convergence" else
-        [f"{RES}/report/report.md", f"{RES}/report/report.html", f"{RES}/metrics/findings.json"],
+        study_target,

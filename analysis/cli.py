@@ -184,24 +184,56 @@ def cmd_dt_convergence(a) -> int:
 
 
 def cmd_diagnostics_summary(a) -> int:
-    from .studies.diagnostics_summary import read_variants, seed_scatter, summary_markdown, summary_table
+    """The diagnostics study's report: the variants' runs tables side by side, stamped, with the study's cost."""
+    from .readers.io import write_json, write_text
+    from .report.markdown import markdown_to_html
+    from .report.stamp import benchmark_cost
+    from .studies import diagnostics_summary as DS
 
-    variants = read_variants(Path(a.root))
-    if not variants:
-        raise SystemExit(f"iceshear diagnostics-summary: no <variant>/tables/runs.csv under {a.root} "
-                         "(run the diagnostics variants first: docs/pipeline.md, Diagnostics)")
-    out = Path(a.out or Path(a.root) / "summary.md")
-    tmp = out.with_suffix(".md.tmp")
-    scatter = None
-    if a.scatter:
-        runs = Path(a.scatter) / "tables" / "runs.csv"
-        if not runs.exists():
-            raise SystemExit(f"iceshear diagnostics-summary: --scatter {a.scatter} has no tables/runs.csv "
-                             "(run the statistics configuration first: docs/pipeline.md)")
-        scatter = seed_scatter(pd.read_csv(runs))
-    tmp.write_text(summary_markdown(summary_table(variants), scatter=scatter))
-    os.replace(tmp, out)
-    print(f"{out}: {len(variants)} variants ({', '.join(variants)})")
+    cfg = _cfg(a.config)
+    variants = DS.read_variants(a.variants, a.runs)
+    table = DS.summary_table(variants)
+    kw = {k: cfg[k] for k in ("baseline", "drive", "damping") if k in cfg}
+    if "fast_speed" in cfg:
+        kw["fast_speed"] = float(cfg["fast_speed"])
+    base = kw.get("baseline", "v0.02")
+    scatter = DS.seed_scatter(variants[base]) if base in variants else None
+    cost = benchmark_cost(a.bench) if a.bench else None
+    stamp = json.loads(a.stamp)
+    md = DS.summary_markdown(table, scatter=scatter, stamp=stamp, bootstrap=cfg.get("bootstrap", {}), cost=cost, **kw)
+    write_text(md, a.md)
+    write_text(markdown_to_html(md, "iceshear: diagnostics"), a.html)
+    write_json({"stamp": stamp, "variants": list(variants), "runs": table.to_dict(orient="records"),
+                "fast_share": DS.intervals(table, "f3_share_fast", cfg.get("bootstrap", {})).to_dict(orient="records"),
+                "cost": cost.to_dict(orient="records") if cost is not None else []}, a.json)
+    print(f"{a.md}: {len(variants)} variants ({', '.join(variants)})")
+    return 0
+
+
+def cmd_scaling_report(a) -> int:
+    """The scaling study's report over every scale's configuration (as the workflow made them)."""
+    from .studies.scaling_report import write_report
+
+    r = write_report(_cfg(a.configs), json.loads(a.stamp), a.bench, Path(a.outdir), Path(a.md), Path(a.html))
+    print(f"[scaling] {r['ran']} of {r['scales']} scales ran; report: {a.md}")
+    return 0
+
+
+def cmd_shape_report(a) -> int:
+    """The shape study's report over every block model's configuration (as the workflow made them)."""
+    from .studies.shape_study import write_study_report
+
+    s = write_study_report(_cfg(a.configs), a.size, Path(a.roughness_root), json.loads(a.stamp), a.bench,
+                           Path(a.md), Path(a.html), Path(a.json), a.campaign)
+    print(f"[shape] {len(s['models'])} models; report: {a.md}")
+    return 0
+
+
+def cmd_bench_report(a) -> int:
+    """The benchmark's stamped report from tools/bench_contact.py's output."""
+    from .studies.bench_report import write_bench_report
+
+    write_bench_report(Path(a.txt), json.loads(a.stamp), a.bench, Path(a.md), Path(a.html))
     return 0
 
 
@@ -276,12 +308,44 @@ def main(argv=None) -> int:
         s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_dt_convergence)
 
-    s = sub.add_parser("diagnostics-summary", help="the diagnostics variants side by side (results/diagnostics/summary.md)")
-    s.add_argument("--root", default="results/diagnostics", help="folder holding one output root per variant")
-    s.add_argument("--out", default=None, help="default: <root>/summary.md")
-    s.add_argument("--scatter", default=None,
-                   help="output root of a many-seed campaign (e.g. results/stats) for the seed scatter")
+    s = sub.add_parser("diagnostics-summary", help="the diagnostics study's report (results/diagnostics/report.md): "
+                                                   "the variants side by side")
+    s.add_argument("--variants", nargs="+", required=True, help="variant names, in --runs order")
+    s.add_argument("--runs", nargs="+", required=True, help="tables/runs.csv of each variant")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--config", default="{}", help='JSON {"baseline", "drive", "damping", "fast_speed", "bootstrap"}')
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html", "json"):
+        s.add_argument(f"--{k}", required=True)
     s.set_defaults(func=cmd_diagnostics_summary)
+
+    s = sub.add_parser("scaling-report", help="the scaling study's report (results/scaling/report.md)")
+    s.add_argument("--configs", required=True, help="JSON {scale: its configuration}")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    s.add_argument("--outdir", required=True, help="folder of the figures and scaling.csv")
+    for k in ("md", "html"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_scaling_report)
+
+    s = sub.add_parser("shape-report", help="the shape study's report (results/shape/report.md)")
+    s.add_argument("--configs", required=True, help="JSON {model: its configuration}")
+    s.add_argument("--size", default="large")
+    s.add_argument("--roughness-root", dest="roughness_root", required=True, help="the drag tests' root")
+    s.add_argument("--campaign", default=None, help="a campaign root: its drops against the bump period too")
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html", "json"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_shape_report)
+
+    s = sub.add_parser("bench-report", help="the benchmark's report (results/bench/report.md)")
+    s.add_argument("--txt", required=True, help="tools/bench_contact.py's --out file")
+    s.add_argument("--bench", nargs="*", default=[], help="the Snakemake benchmark file of the benchmark job (CPU time)")
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in ("md", "html"):
+        s.add_argument(f"--{k}", required=True)
+    s.set_defaults(func=cmd_bench_report)
 
     a = p.parse_args(argv)
     return int(a.func(a) or 0)

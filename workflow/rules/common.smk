@@ -6,6 +6,7 @@
 # exact pins, + pyproject.toml) and our engine build (engine/build.sh); tools/setup.sh makes both on a
 # Debian machine. A conda environment would be a second, untested description of the same software
 # (conda channels are not reachable from the machines this is developed and tested on).
+import copy
 import hashlib
 import json
 import re
@@ -20,8 +21,11 @@ from analysis.setup.config import (ConfigError, block_blockiness, block_layout, 
                                    engine_binary, resolve_auto_dt, size_dt)
 from analysis.setup.checks import check_config
 from analysis.setup.specs import specimen_selection
-from analysis.studies.dt_convergence import factor_label
 from analysis.setup.jobs import pack_vars, shear_vars
+
+# the configuration as given (config.yaml + --configfile files + --config), before the schema's defaults and
+# dt: auto are filled in: the base of a study's variants (analysis.studies.variants, variant_module below)
+RAW_CONFIG = copy.deepcopy(config)
 
 # ---- validate before any job is scheduled: a bad value stops the run here ------------------------
 try:
@@ -109,16 +113,7 @@ def run_tables_config(size):
             * config["loading"]["shear_velocity"]}
 
 
-# ---- the time-step convergence study (workflow/rules/dt_convergence.smk) -------------------------------
-DT_FACTORS = [float(f) for f in config.get("dt_convergence", {}).get("factors", [1.0, 0.5])]
-DTX = f"{RES}/dtx{{dtf}}"     # a study job's folder: the factor as factor_label spells it
-
-
-def dt_shear(wc) -> float:
-    """The shear time step of a study job: its factor x the size's dt."""
-    return float(wc.dtf) * size_dt(config, wc.size)
-
-
+# ---- the report stamp of every study (commit, config hash, command; CPU time: the benchmark files) -------------
 def git_commit() -> str:
     """HEAD of the work tree, '-dirty' (as git describe) if tracked files differ from it (the report's stamp)."""
     def git(*a):
@@ -131,9 +126,41 @@ CONFIG_HASH = hashlib.sha256(json.dumps(config, sort_keys=True, default=str).enc
 COMMAND = " ".join(shlex.quote(a) for a in [Path(sys.argv[0]).name, *sys.argv[1:]])
 
 
-def dt_study_benchmarks():
-    """The benchmark files of the study's packings and shears (the report's cost table)."""
-    packs = [f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
-    shears = [f"{RES}/dtx{factor_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
-              for f in DT_FACTORS for r in runs()]
-    return [*packs, *shears]
+def stamp_json(wc=None) -> str:
+    """The stamp a study's report rule passes to its command (``--stamp``), as JSON."""
+    return json.dumps({"commit": git_commit(), "config_hash": CONFIG_HASH, "command": COMMAND})
+
+
+# ---- the default target: `rule all` (Snakefile) makes the target of the configuration's `study` -------------
+# Each study's rule file registers a function (wildcards -> files) under its name; the campaign (no `study`
+# key) is "campaign" (workflow/rules/analysis.smk). rule all never branches on the study.
+STUDY_TARGETS = {}
+
+
+def study_target(wc=None):
+    """The files of the configuration's study (key `study`, default the campaign)."""
+    name = config.get("study", "campaign")
+    if name not in STUDY_TARGETS:
+        raise WorkflowError(f"CONFIG ERROR: study {name!r} has no registered target (known: {', '.join(sorted(STUDY_TARGETS))})")
+    return STUDY_TARGETS[name](wc)
+
+
+# ---- a study's variants: the whole campaign workflow again, with the variant's configuration -------------
+# A variant is a Snakemake module of this workflow (the Snakefile) given the study's configuration with the
+# variant's keys merged over it and its own output root; its rules are used under the prefix `<name>_`
+# (all but `all` and the engine builds, so every variant's jobs use this workflow's engine). The variant's
+# configuration is checked and validated like any other (the module runs common.smk). The keys that make a
+# study (analysis.studies.variants.STUDY_KEYS) are dropped from it, so a variant is a plain campaign.
+
+
+def variant_module(name: str, cfg: dict) -> None:
+    """Register the campaign workflow with configuration ``cfg`` as module ``name`` and use its rules as
+    ``<name>_<rule>``."""
+    workflow.module(name, snakefile=workflow.main_snakefile, config=cfg)
+    workflow.userule(rules=["*"], from_module=name, exclude_rules=["all", "engine", "engine_superquadric"],
+                     name_modifier=f"{name}_*")(lambda: None)
+
+
+def rule_name(text: str) -> str:
+    """A variant's name as a rule-name part (letters, digits, _)."""
+    return re.sub(r"\W", "_", str(text))

@@ -163,7 +163,7 @@ def cmd_report(a) -> int:
         p = Path(a.figdir) / f"{name}.png"
         if p.exists():
             figs[key] = str(p)
-    write_report(metrics, runs, cfg, figs, a.md, a.html)
+    write_report(metrics, runs, cfg, figs, a.md, a.html, json.loads(a.stamp) if a.stamp else None, a.bench)
     return 0
 
 
@@ -296,6 +296,8 @@ def main(argv=None) -> int:
     s = sub.add_parser("report", help="Markdown + HTML report")
     for k in ("config", "metrics", "runs", "figdir", "md", "html"):
         s.add_argument(f"--{k}", required=True)
+    s.add_argument("--stamp", help='JSON {"commit", "config_hash", "command"} (the report\'s stamp)')
+    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the engine jobs (cost)")
     s.set_defaults(func=cmd_report)
 
     s = sub.add_parser("dt-convergence", help="the time-step convergence study's report (results/dt_convergence/report.md)")

@@ -357,6 +357,13 @@ def test_ci_campaign_end_to_end(tmp_path, monkeypatch):
     check_figures(res / "figures", present=present, fig5=(cfg["analysis"]["fig5_size"], cfg["analysis"]["fig5_seed"]),
                   cases=cfg["cases"])
     check_report(res / "report", n_runs=len(present) * len(cfg["cases"]))
+    # the workflow's report is stamped and ends with the CPU time of its engine jobs: one benchmark file per
+    # packing and per shear, each kind's total the sum of its files
+    md = (res / "report" / "report.md").read_text()
+    assert "- commit: `" in md and "- config hash: `" in md and "- command: `" in md
+    cost = md[md.index("## Cost"):]
+    n_jobs = len(present) * (1 + len(cfg["cases"]))
+    assert f"| all | {n_jobs} |" in cost, cost
     # metrics finite and computed from the runs themselves
     runs = pd.read_csv(res / "tables" / "runs.csv")
     assert len(runs) == len(present) * len(cfg["cases"])

@@ -43,6 +43,19 @@ RULES = {"engine", "templates", "pack", "shear", "run_tables", "aggregate", "fig
 # Files whose content carries wall-clock time: compared without their time fields, or not at all.
 TIMED_JSON = {"complete.json": ("finished",), "run_state.json": ("started",)}
 TIMED_TEXT = {"log.liggghts", "screen.txt"}      # engine log and console: CPU/wall times, dates
+TIMED_REPORT = {"report.md", "report.html"}     # the campaign report: its stamp (the command) and cost (times)
+
+
+def without_stamp_and_cost(text: str) -> str:
+    """A report without its stamp lines and its cost section (the last section)."""
+    out = []
+    for line in text.splitlines():
+        if line.startswith(("## Cost", "<h2>Cost")):
+            break
+        if re.match(r"(- |<li>)(commit|config hash|command): ", line):
+            continue
+        out.append(line)
+    return "\n".join(out)
 # matplotlib stamps PDFs with the time unless SOURCE_DATE_EPOCH is set; both runs set it (and the
 # SLURM jobs only see it if sbatch passes the environment on)
 ENV = {**os.environ, "SOURCE_DATE_EPOCH": "0"}
@@ -274,6 +287,11 @@ def test_slurm_results_equal_the_local_run(request, slurm_run, local_run):
         if name in TIMED_TEXT or re.fullmatch(r"log\.liggghts\.\d+", name):
             timed += 1
             continue
+        if name in TIMED_REPORT:
+            timed += 1
+            if without_stamp_and_cost((a / rel).read_text()) != without_stamp_and_cost((b / rel).read_text()):
+                differ.append(rel)
+            continue
         if name in TIMED_JSON:
             xa, xb = json.loads((a / rel).read_text()), json.loads((b / rel).read_text())
             for k in TIMED_JSON[name]:
@@ -291,7 +309,7 @@ def test_slurm_results_equal_the_local_run(request, slurm_run, local_run):
             differ.append(rel)
     measured(request, f"results vs local: {len(fa)} files, {same} bitwise equal, {located} equal but for "
                       f"the work tree's path, {timed} carry times "
-                      f"(json compared without them: {len(TIMED_JSON)} kinds; engine logs not compared); "
+                      f"(json compared without them: {len(TIMED_JSON)} kinds, reports without stamp and cost; engine logs not compared); "
                       f"runs.csv {len(num)} numeric columns x {len(ra)} runs, max rel. diff {worst:.1e}; "
                       f"findings.json {len(ja)} numbers equal; differing: {differ or 'none'}")
     assert not differ, differ

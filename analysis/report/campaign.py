@@ -13,6 +13,7 @@ from ..setup.specs import findings_spec
 from ..tables.findings import force_ratio, force_ratio_key, log_distance_key, sawtooth_ratio_key, share_ratio_key
 from ..tables.per_run import SOURCE_LABELS
 from .markdown import interval_cell, markdown_table, markdown_to_html, number
+from .stamp import benchmark_cost, cost_lines, stamp_lines
 
 
 def finding_titles(config: dict) -> dict[int, str]:
@@ -287,10 +288,27 @@ def memory_section(groups: list, runs: pd.DataFrame, config: dict, ref: str, lab
     return L
 
 
+# the campaign's jobs by kind, for the cost section (a substring of their benchmark file's path)
+COST_KINDS = [("packing", "/benchmarks/pack/"), ("shear, small blocks", "/benchmarks/shear/small/"),
+              ("shear, large blocks", "/benchmarks/shear/large/")]
+
+
+def with_stamp_and_cost(md: str, stamp: dict | None, cost: pd.DataFrame | None) -> str:
+    """The report with its stamp (commit, config hash, command) under the title and the CPU time of its
+    engine jobs (Snakemake's benchmark files) at the end; either left out when not given."""
+    lines = md.rstrip("\n").split("\n")
+    if stamp:
+        lines = lines[:2] + stamp_lines(stamp) + lines[2:]
+    tail = cost_lines(cost, COST_KINDS)
+    return "\n".join(lines + ([""] + tail if tail else [])) + "\n"
+
+
 def write_report(metrics: dict, runs: pd.DataFrame, config: dict, figures: dict[str, str],
-                 md_path: str | Path, html_path: str | Path) -> None:
+                 md_path: str | Path, html_path: str | Path, stamp: dict | None = None,
+                 bench: list[str] | None = None) -> None:
     md_path = Path(md_path)
     rel = os.path.relpath(Path(next(iter(figures.values()))).parent, md_path.parent) if figures else "."
-    md = build_markdown(metrics, runs, config, figures, rel)
+    md = with_stamp_and_cost(build_markdown(metrics, runs, config, figures, rel), stamp,
+                             benchmark_cost(bench) if bench else None)
     write_text(md, md_path)
     write_text(markdown_to_html(md), html_path)

@@ -104,6 +104,9 @@ rule report:
         metrics=rules.metrics.output.json,
         runs=rules.aggregate.output.runs,
         figs=rules.figures.output.png,
+        # the engine jobs' benchmark files: the report's cost section
+        bench=lambda wc: ([f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s, k in sorted({(r["size"], r["seed"]) for r in runs()})]
+                          + [f"{RES}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv" for r in runs()]),
     output:
         md=f"{RES}/report/report.md",
         html=report(f"{RES}/report/report.html", caption="../report/findings_report.rst", category="Findings"),
@@ -111,6 +114,7 @@ rule report:
         py=PY,
         cfg=json.dumps(config),
         figdir=lambda wc, input: str(Path(input.figs[0]).parent),
+        stamp=stamp_json,
     log:
         f"{RES}/logs/report.log",
     resources:
@@ -118,7 +122,8 @@ rule report:
         mem_mb=res("report", "mem_mb"),
     shell:
         "{params.py} -m analysis.cli report --config {params.cfg:q} --metrics {input.metrics} --runs {input.runs} "
-        "--figdir {params.figdir} --md {output.md} --html {output.html} > {log} 2>&1"
+        "--figdir {params.figdir} --stamp {params.stamp:q} --bench {input.bench} --md {output.md} --html {output.html} "
+        "> {log} 2>&1"
 
 
 # the campaign: the default target of a configuration without `study` (rule all, Snakefile)

@@ -7,6 +7,9 @@ Definitions (also in docs/pipeline.md):
 
 * Mean shear force: displacement-weighted mean of F(d) over [d0, d1] (trapezoid rule), so the
   value does not depend on the sampling.
+* Median shear force: the median of the same piecewise-linear F(d) over the same window, weighted by
+  displacement (half of the window's length has F below it), so a jam's short excursion to a large
+  force moves it by little where it moves the mean a lot.
 * Sawtooth (roughness) index: force drops are found with a hysteresis ("zig-zag") pass: from each
   running maximum, a drop is registered when F falls more than h = drop_threshold * mean force
   below it; the drop runs to the lowest value reached before F rises again by h. Then
@@ -63,6 +66,35 @@ def mean_shear_force(displacement: ArrayLike, force: ArrayLike, start: float = 0
     if span <= 0:
         return float(np.mean(f))
     return float(np.trapezoid(f, d) / span)
+
+
+def median_shear_force(displacement: ArrayLike, force: ArrayLike, start: float = 0.01,
+                       end: float = 0.06, rtol: float = 1e-12) -> float:
+    """Displacement-weighted median shear force [N] over [start, end] m: the m at which F(d), linear
+    between samples as :func:`mean_shear_force` takes it, lies below m over half the window's length
+    (bisection to ``rtol`` of the force range)."""
+    d, f = _window(displacement, force, start, end)
+    span = d[-1] - d[0]
+    if span <= 0:
+        return float(np.median(f))
+    seg = np.diff(d)
+    lo_f, hi_f = np.minimum(f[:-1], f[1:]), np.maximum(f[:-1], f[1:])
+    rise = hi_f - lo_f
+
+    def below(m: float) -> float:       # length of the window where F < m
+        frac = np.where(rise > 0, np.clip((m - lo_f) / np.where(rise > 0, rise, 1.0), 0.0, 1.0),
+                        (lo_f < m).astype(float))
+        return float(np.sum(seg * frac))
+
+    a, b = float(f.min()), float(f.max())
+    tol = rtol * max(b - a, abs(b), 1e-300)
+    while b - a > tol:
+        m = 0.5 * (a + b)
+        if below(m) < 0.5 * span:
+            a = m
+        else:
+            b = m
+    return 0.5 * (a + b)
 
 
 # --------------------------------------------------------------------------- finding 2

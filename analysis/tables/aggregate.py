@@ -39,7 +39,9 @@ F3_COLUMNS = ("verdict", "lobe_ratio", "saddle_ratio", "separation", "slow_high_
 
 def flatten_run_metrics(m: dict) -> dict:
     row = {k: m.get(k, float("nan")) for k in ("case", "size", "seed", "thickness", "mean_shear_force",
-                                                "mean_shear_force_per_m", "max_displacement", "simulated_time")}
+                                                "mean_shear_force_per_m", "median_shear_force",
+                                                "median_shear_force_per_m", "max_displacement", "simulated_time")}
+    row.update(jam_columns(m))
     saw = m.get("sawtooth") or {}
     for k in ("n_drops", "drops_per_cm", "mean_drop_rel", "max_drop_rel", "sawtooth_index", "hf_fluctuation"):
         row[k] = saw.get(k, float("nan"))
@@ -82,6 +84,20 @@ def flatten_run_metrics(m: dict) -> dict:
     hv = m.get("hist_vs_totals") or {}
     row["hist_vs_totals_rel_diff"] = hv.get("rel_diff", float("nan"))
     return row
+
+
+JAM_COLUMNS = ("jammed", "stored_share", "stored_end", "work", "place", "place_share", "proxy_over_books")
+
+
+def jam_columns(m: dict) -> dict:
+    """runs.csv's jam columns of a run's metrics (``jam_<key>``; ``jam_jammed`` empty and ``jam_reason`` said
+    when the run has no jam verdict: no books, no contacts at the end, or metrics made before the block)."""
+    j = m.get("jam")
+    if not isinstance(j, dict):
+        reason = m.get("jam_reason") or "no jam block in run_metrics.json (made before jams were measured)"
+        return {**{f"jam_{k}": (None if k in ("jammed", "place") else float("nan")) for k in JAM_COLUMNS},
+                "jam_reason": reason}
+    return {**{f"jam_{k}": j.get(k, float("nan")) for k in JAM_COLUMNS}, "jam_reason": ""}
 
 
 def per_seed_samples(runs: pd.DataFrame, metric: str, cases: list[str], fill: float | None = None) -> dict[str, np.ndarray]:

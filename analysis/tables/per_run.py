@@ -17,6 +17,7 @@ from ..readers.units import (force_per_metre, histogram_per_metre, histogram_thi
 from ..readers.window import snapshot_files, step_displacement, window_histogram
 from ..setup.specs import diagnostics_spec, findings_spec
 from .energy_books import add_external_work, read_deck_info, run_budget
+from .jams import jam_summary
 
 FORCE_COLUMNS = ["time", "displacement", "shear_force", "normal_force", "lid_y", "lid_angle"]
 
@@ -235,13 +236,15 @@ def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict
     st = an["sawtooth"]
     try:
         out["mean_shear_force"] = M.mean_shear_force(ts["displacement"], ts["shear_force"], d0, d1)
+        out["median_shear_force"] = M.median_shear_force(ts["displacement"], ts["shear_force"], d0, d1)   # same window
         saw = M.sawtooth_index(ts["displacement"], ts["shear_force"], d0, d1, st["drop_threshold"], st["smooth_window"])
         out["sawtooth"] = saw.as_dict()
     except (KeyError, ValueError) as e:
-        out["mean_shear_force"] = float("nan")
+        out["mean_shear_force"] = out["median_shear_force"] = float("nan")
         out["sawtooth"] = None
         out.setdefault("problems", []).append(f"force metrics: {e}")
     out["mean_shear_force_per_m"] = out["mean_shear_force"] / thickness
+    out["median_shear_force_per_m"] = out["median_shear_force"] / thickness
     out["max_displacement"] = float(ts["displacement"].max()) if "displacement" in ts else float("nan")
     out["simulated_time"] = float(ts["time"].iloc[-1] - ts["time"].iloc[0])
 
@@ -302,5 +305,26 @@ def run_tables(rundir: str | Path, case: str, size: str, seed: int, config: dict
     else:
         out["budget"] = None
         write_table(pd.DataFrame(columns=["window", *ID_COLUMNS]), outdir / "budget.csv")
+    out["jam"], out["jam_reason"] = run_jam(rundir, ts)
     write_json(out, outdir / "run_metrics.json")
     return out
+
+
+def run_jam(rundir: Path, ts: pd.DataFrame) -> tuple[dict | None, str | None]:
+    """The run's ``jam`` block (:func:`analysis.tables.jams.jam_summary`: jammed, stored share, stored
+    energy and work at the end [J], the place holding most of it and its share, the contacts' spring
+    energy over the books', the places) and None; or None and why not: a run without the books (energy
+    off: no elastic energy or wall work in timeseries.csv) or without the contacts at the end."""
+    if "elastic" not in ts.columns or "wall_work" not in ts.columns or not np.any(ts["wall_work"].to_numpy(float) != 0):
+        return None, "no energy books (timeseries.csv has no elastic energy or wall work: energy off)"
+    need = [rundir / "contacts" / "pairs_final.dump", rundir / "contacts" / "walls_final.dump",
+            rundir / "dump" / "shear_final.dump"]
+    missing = [str(f.relative_to(rundir)) for f in need if not f.is_file()]
+    if missing:
+        return None, f"no contacts at the end ({', '.join(missing)} missing: a run made before the deck wrote them)"
+    try:
+        j, places = jam_summary(rundir)
+    except (OSError, ValueError, KeyError, IndexError) as e:
+        return None, f"the contacts at the end could not be read: {e}"
+    j["places"] = places.to_dict(orient="records")
+    return j, None

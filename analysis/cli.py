@@ -137,14 +137,34 @@ def cmd_metrics(a) -> int:
     m = findings(runs, cfg)
     write_json(m, a.out)
     rows = []
+    jv, rests = m["jams"]["variants"], {}
+    for c in m["jams"]["rests_on_jams"]:
+        rests.setdefault((c["size"], c["seed"]), []).append(c["finding"])
+
+    def other(name: str, key: tuple, k: str):   # a verdict of variant (b) or (c) (findings.jam_variants)
+        v = jv.get(name)
+        if v is None:
+            return None
+        if key[1] == "all":
+            return next((iv["verdicts"].get(k) for iv in v["intervals"] if iv["size"] == key[0]), None)
+        return next((g.get(k) for g in v["groups"] if (g["size"], g["seed"]) == key), None)
+
+    def jam_cols(key: tuple, suffix: str = "") -> dict:
+        return {**{f"{k}{suffix}_without_jams": other("without_jams", key, k)
+                   for k in ("finding1", "finding2", "finding3", "finding3_shares")},
+                f"finding1{suffix}_median_force": other("median_force", key, "finding1"),   # (c) re-tests finding 1 only
+                "rests_on_jams": " ".join(rests.get(key, []))}
+
     for g in m["groups"]:
         rows.append({"size": g["size"], "seed": g["seed"], **{f"ratio_{k}": v for k, v in g["ratios"].items()},
                      "finding1": g["finding1"], "finding2": g["finding2"], "finding3": g["finding3"],
                      "finding3_status": g["finding3_status"], "finding3_shares": g["finding3_shares"],
                      **{f"two_clouds_{c}": v for c, v in g["two_clouds"].items()},
-                     **{f"share_below_low_speed_{c}": v for c, v in g["share_below_low_speed"].items()}})
+                     **{f"share_below_low_speed_{c}": v for c, v in g["share_below_low_speed"].items()},
+                     **jam_cols((g["size"], g["seed"]))})
     for iv in m["intervals"]:      # one row per size: the verdicts on the bootstrap intervals over seeds
-        rows.append({"size": iv["size"], "seed": "all", **{f"{k}_confidence": v for k, v in iv["verdicts"].items()}})
+        rows.append({"size": iv["size"], "seed": "all", **{f"{k}_confidence": v for k, v in iv["verdicts"].items()},
+                     **jam_cols((iv["size"], "all"), "_confidence")})
     write_table(pd.DataFrame(rows), Path(a.out).with_suffix(".csv"))
     return 0
 

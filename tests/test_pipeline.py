@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 from analysis import cli
 from analysis.setup.config import merge_configs
 from analysis.tables.jams import jam_summary
-from analysis.measures.metrics import mean_shear_force
+from analysis.measures.metrics import mean_shear_force, median_shear_force
 from liggghts_run import check_resumed_shear, kill_between_checkpoints, read_resume_state
 
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -261,6 +261,13 @@ def test_analysis_chain_on_synthetic_runs(tmp_path):
     assert (runs["f3_whole_share_fast"] > runs["f3_share_fast"] + 0.1).all()  # the start-up blob is left out
     assert np.allclose(runs["mean_shear_force_per_m"], runs["mean_shear_force"] / 0.0267)
     assert np.allclose(runs["diag_bump_spacing"], 0.0111111, rtol=1e-4)
+    # no contacts at the end in these synthetic runs: no jam verdict, said why; the median force is there
+    assert runs["jam_jammed"].isna().all() and runs["jam_reason"].str.contains("no contacts at the end").all()
+    assert np.isfinite(runs["median_shear_force_per_m"]).all()
+    fc = pd.read_csv(tmp_path / "metrics" / "findings.csv")       # the three ways side by side (issue 29, 4)
+    assert {"finding1_without_jams", "finding1_median_force", "finding1_confidence_median_force",
+            "rests_on_jams"} <= set(fc.columns)
+    assert m["jams"]["unknown_runs"] and m["jams"]["variants"]["without_jams"] == m["jams"]["variants"]["all"]
     f3 = json.loads((tmp_path / "figures" / "fig5_energy_paper.json").read_text())
     judged = {p["case"]: p["judged"]["verdict"] for p in f3["panels"]}
     assert judged == {c: g["two_clouds"][c] for c in CASES}          # the figure shows what was judged
@@ -321,6 +328,9 @@ def check_report(repdir: Path, n_runs: int) -> None:
     assert "Energy budget per run" in md
     assert len([ln for ln in md.splitlines() if ln.startswith("- ") and "closure" in ln]) == n_runs
     assert "differ from the paper" in md
+    jams = md[md.index("## Jams: runs that end locked"):md.index("## Energy budget per run")]      # issue 29, 4
+    assert "JAM_SHARE" in jams and "The findings three ways" in jams and "Jams" in html
+    assert len([ln for ln in jams.splitlines() if ln.startswith("| ") and " seeds" in ln]) >= 1   # k of n seeds
 
 
 # ----------------------------------------------------------------------------- real engine
@@ -373,7 +383,12 @@ def test_ci_campaign_end_to_end(tmp_path, monkeypatch):
         j, places = jam_summary(res / "shear" / r["size"] / f"seed{r['seed']}" / r["case"])
         assert abs(j["proxy_over_books"] - 1.0) < JAM_PROXY_TOL, (r["case"], j)
         assert places["share"].sum() == pytest.approx(1.0, rel=1e-12)
+        # the pipeline's jam columns are that summary (runs.csv, from run_metrics.json's jam block)
+        assert r["jam_jammed"] in (True, False) and r["jam_stored_share"] == pytest.approx(j["stored_share"], rel=1e-12)
+        assert r["jam_place"] == j["place"]
+        assert median_shear_force(ts["displacement"], ts["shear_force"], d0, d1) == pytest.approx(r["median_shear_force"])
     m = json.loads((res / "metrics" / "findings.json").read_text())
+    assert set(m["jams"]["variants"]) == {"all", "without_jams", "median_force"} and not m["jams"]["unknown_runs"]
     for g in m["groups"]:
         assert all(np.isfinite(v) for v in g["ratios"].values())
         assert all(np.isfinite(v) for v in g["mean_shear_force"].values())

@@ -12,6 +12,7 @@ from ..setup.config import case_style
 from ..setup.specs import findings_spec
 from ..tables.findings import force_ratio, force_ratio_key, log_distance_key, sawtooth_ratio_key, share_ratio_key
 from ..tables.per_run import SOURCE_LABELS
+from .jams_section import jams_section
 from .markdown import interval_cell, markdown_table, markdown_to_html, number
 
 
@@ -212,6 +213,7 @@ def build_markdown(metrics: dict, runs: pd.DataFrame, config: dict, figures: dic
                  "force spectrum peak [1/m]", "bump wavenumber [1/m]", "variance in bump band"], rows)
 
     L += memory_section(groups, runs, config, sp["reference"], lab)
+    L += jams_section(metrics, runs, config)
 
     # ---- energy budget
     L += ["## Energy budget per run (issue 6)", "",

@@ -12,6 +12,7 @@ import pandas as pd
 from ..measures import stats as S
 from ..setup.specs import findings_spec
 from .aggregate import per_seed_samples
+from .jams import JAM_SHARE, criterion_text
 
 
 def _f(x) -> float:
@@ -149,9 +150,32 @@ def findings(runs: pd.DataFrame, config: dict) -> dict:
         "finding3_1d": "secondary, not a verdict: the old 1D bimodality of e_paper over log v "
                        "(whole run, sphere contacts)",
     }, "groups": []}
+    out["groups"] = finding_groups(runs, sp)
+    out["intervals"] = finding_intervals(runs, sp)
+    out["jams"] = jam_variants(runs, sp, out["groups"], out["intervals"])
+    return out
+
+
+def force_column(runs: pd.DataFrame, statistic: str = "mean") -> str | None:
+    """The runs table's column of the shear force ``statistic`` ('mean' or 'median' over
+    analysis.force_window): per metre if the table has it, else the raw one; None if neither."""
+    for c in (f"{statistic}_shear_force_per_m", f"{statistic}_shear_force"):
+        if c in runs.columns:
+            return c
+    return None
+
+
+def finding_groups(runs: pd.DataFrame, sp: dict, force: str | None = None) -> list[dict]:
+    """The findings per size x seed (:func:`findings`' ``groups``); finding 1 on the force column
+    ``force`` (default: the mean force, :func:`force_column`)."""
+    force = force or force_column(runs) or "mean_shear_force"
+    ref, comp, below = sp["reference"], sp["comparable_to"], sp["well_below"]
+    tol, wb = sp["comparable_tolerance"], sp["well_below_ratio"]
+    b2, b3, sim3 = sp["baseline2"], sp["baseline3"], sp["similar3"]
+    groups = []
     for (size, seed), g in runs.groupby(["size", "seed"], sort=True):
         by = g.set_index("case")
-        mf = {c: _f(v) for c, v in _col(by, "mean_shear_force_per_m", "mean_shear_force").items()}
+        mf = {c: _f(v) for c, v in _col(by, force).items()}
         ratios = force_ratios(mf, numerator=ref, denominators=sp["compared"])
         r_comp = ratios[f"{ref}/{comp}"]
         r_below = [ratios[f"{ref}/{c}"] for c in below]
@@ -170,7 +194,7 @@ def findings(runs: pd.DataFrame, config: dict) -> dict:
         shares = {c: _f(v) for c, v in _col(by, "f3_share_below_low_speed").items()}
         cmp3 = low_speed_comparison(shares, ref, sim3, b3)
         bim = {c: _bool(v) for c, v in _col(by, "e_paper_pp_bimodal").items()}
-        out["groups"].append({
+        groups.append({
             "size": size, "seed": int(seed), "mean_shear_force": mf, "force_unit": "N/m", "ratios": ratios,
             "finding1": f1, "sawtooth_index": saw, "hf_fluctuation": hf, "drops_per_cm": drops,
             "finding2": f2, "finding2_clearest": f2_clearest,
@@ -188,11 +212,10 @@ def findings(runs: pd.DataFrame, config: dict) -> dict:
             "share_below_low_speed": shares, "finding3_shares": cmp3["holds"], "finding3_shares_detail": cmp3,
             "bimodal_1d": bim,
         })
-    out["intervals"] = finding_intervals(runs, sp)
-    return out
+    return groups
 
 
-def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
+def finding_intervals(runs: pd.DataFrame, sp: dict, force: str | None = None) -> list[dict]:
     """Per block size: each finding's metric with its bootstrap interval over seeds (analysis/measures/stats.py),
     and the verdict taken on the intervals. A run without a second cloud counts as lobe ratio 0 and
     saddle ratio 1 (no dip at all)."""
@@ -201,7 +224,7 @@ def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
     ref, comp, below, b2, b3, sim3 = (sp[k] for k in ("reference", "comparable_to", "well_below", "baseline2",
                                                        "baseline3", "similar3"))
     tc = sp["two_clouds"]
-    force = "mean_shear_force_per_m" if "mean_shear_force_per_m" in runs.columns else "mean_shear_force"
+    force = force or force_column(runs) or "mean_shear_force"
     ratio = {r["key"]: r["statistic"] for r in ratio_metrics(sp, force)}
     out = []
     for size, g in runs.groupby("size", sort=True):
@@ -253,3 +276,99 @@ def finding_intervals(runs: pd.DataFrame, sp: dict) -> list[dict]:
         res["verdicts"]["finding3_shares"] = S.confident_verdict(ok_s, iv_r.n_seeds if iv_r else 0, min_seeds, level)
         out.append(res)
     return out
+
+
+# ----------------------------------------------------------------------------- with and without jams (issue 29, 4)
+VERDICT_KEYS = ("finding1", "finding2", "finding3", "finding3_shares")
+VARIANTS = {"all": "all runs", "without_jams": "without jammed runs",
+            "median_force": "median force (finding 1; the others use no mean force)"}
+
+
+def jam_flags(runs: pd.DataFrame) -> list[bool | None]:
+    """Each run's jam verdict from runs.csv's ``jam_jammed`` (analysis/tables/jams.py): True, False, or
+    None where the run has none (no books, no contacts at the end, or a table made before jams)."""
+    if "jam_jammed" not in runs.columns:
+        return [None] * len(runs)
+    return [None if (v is None or (isinstance(v, float) and math.isnan(v))) else _bool(v) for v in runs["jam_jammed"]]
+
+
+def _variant(groups: list[dict], intervals: list[dict], force: str | None, runs: pd.DataFrame,
+             tested=VERDICT_KEYS) -> dict:
+    """A variant's findings, compact: per size x seed the forces finding 1 compares (``force``: per case, the
+    statistic of ``force_column``), ratios and verdicts; per size the intervals; ``tested``: the verdicts it
+    re-tests (the others are (a)'s)."""
+    keep = ("size", "seed", "ratios", "sawtooth_index", *VERDICT_KEYS, "finding2_clearest")
+    return {"force_column": force, "n_runs": int(len(runs)), "tested": list(tested),
+            "groups": [{**{k: g[k] for k in keep}, "force": g["mean_shear_force"]} for g in groups],
+            "intervals": [{"size": iv["size"], "verdicts": iv["verdicts"], "metrics": iv["metrics"]} for iv in intervals]}
+
+
+def _run_list(t: pd.DataFrame, jammed: bool) -> list[dict]:
+    """size, seed, case of each run of ``t``, with its stored share and place (jammed) or why it has no verdict."""
+    out = []
+    for _, r in t.iterrows():
+        x = {"size": r["size"], "seed": int(r["seed"]), "case": r["case"]}
+        if jammed:
+            x.update(stored_share=_f(r.get("jam_stored_share")), place=r.get("jam_place"))
+        else:
+            x["reason"] = r.get("jam_reason") if isinstance(r.get("jam_reason"), str) else "no jam columns in runs.csv"
+        out.append(x)
+    return out
+
+
+def jam_variants(runs: pd.DataFrame, sp: dict, groups: list[dict], intervals: list[dict]) -> dict:
+    """Each finding's ratios and verdicts (a) over all runs (``groups``, ``intervals``: :func:`findings`'),
+    (b) over the runs that did not jam (a run without a jam verdict is kept), (c) with the median shear
+    force over the same window in place of the mean (finding 1: the others use no mean force, their
+    verdicts are (a)'s). A verdict **rests on jams** where (b) or (c) differs from (a) (a size x seed
+    whose compared case jammed is not testable in (b): that differs too)."""
+    flags = jam_flags(runs)
+    jammed = runs[[f is True for f in flags]]
+    unknown = runs[[f is None for f in flags]]
+    kept = runs[[f is not True for f in flags]].reset_index(drop=True)
+    mean_col, med_col = force_column(runs), force_column(runs, "median")
+    v = {"all": _variant(groups, intervals, mean_col, runs)}
+    v["without_jams"] = (v["all"] if not len(jammed) else
+                         _variant(finding_groups(kept, sp), finding_intervals(kept, sp), mean_col, kept))
+    has_med = med_col is not None and bool(np.isfinite(pd.to_numeric(runs[med_col], errors="coerce")).any())
+    v["median_force"] = (_variant(finding_groups(runs, sp, med_col), finding_intervals(runs, sp, med_col), med_col, runs,
+                                  tested=("finding1",)) if has_med else None)
+    out = {"criterion": criterion_text(), "jam_share": JAM_SHARE, "labels": VARIANTS,
+           "jammed_runs": _run_list(jammed, True), "unknown_runs": _run_list(unknown, False),
+           "variants": v, "notes": []}
+    if not has_med:
+        out["notes"].append("no median force in runs.csv (runs made before it): variant (c) not computed")
+    if len(unknown) == len(runs):
+        out["notes"].append("no run has a jam verdict: (b) is (a)")
+    out["rests_on_jams"] = verdict_changes(v)
+    out["rests"] = {k: any(c["finding"] == k for c in out["rests_on_jams"]) for k in VERDICT_KEYS}
+    return out
+
+
+def verdict_changes(variants: dict) -> list[dict]:
+    """Where a verdict of (a) differs in (b) or (c): one entry per finding and size x seed (``seed`` a
+    number) or size (``seed`` 'all': the verdicts on the intervals over seeds), with the three verdicts
+    and ``rests_on`` (the variants it differs in)."""
+    out = []
+    keyed = {n: ({(g["size"], g["seed"]): g for g in x["groups"]} | {(iv["size"], "all"): iv["verdicts"]
+                                                                      for iv in x["intervals"]}) if x else None
+             for n, x in variants.items()}
+    for key, ga in keyed["all"].items():
+        for k in VERDICT_KEYS:
+            a = ga.get(k)
+            if _verdict_kind(a) is None:      # no verdict over all runs: nothing to rest on jams
+                continue
+            got = {n: (keyed[n].get(key) or {}).get(k) if (keyed[n] is not None and k in variants[n]["tested"]) else a
+                   for n in ("without_jams", "median_force")}
+            diff = [n for n, x in got.items() if _verdict_kind(x) != _verdict_kind(a)]
+            if diff:
+                out.append({"finding": k, "size": key[0], "seed": key[1], "all": a, **got, "rests_on": diff})
+    return out
+
+
+def _verdict_kind(v):
+    """A verdict to compare: True / False, an interval verdict's words; None for no verdict (not testable, or
+    too few seeds for one, whatever the count)."""
+    if v is None or v == "cannot be tested" or (isinstance(v, str) and v.startswith("too few seeds")):
+        return None
+    return v

@@ -28,6 +28,19 @@ import numpy as np
 import pandas as pd
 
 JAM_SHARE = 0.05   # [-] stored elastic energy at the end / work put in, above which a run is jammed
+STORED = ("the elastic energy stored in the contacts' springs at the end of the shear (the books' `elastic`, "
+          "last row of timeseries.csv)")
+WORK = ("the work put in over the run (the books' work terms at the end, summed as the energy budget sums them: "
+        "wall work, lid work where printed, gravity; analysis/tables/energy_books.py `budget_terms`)")
+PLACE = ("the contacts at the end (contacts/pairs_final.dump, contacts/walls_final.dump) grouped by place, "
+         "each contact's spring energy F_n²/(2 k_n) + F_t²/(2 k_t); the place holding most and its share; "
+         "proxy/books = the contacts' sum over the books' stored energy (the dumped forces include the dashpots)")
+
+
+def criterion_text() -> str:
+    """The jam criterion in words, with its threshold (the reports and findings.json quote it)."""
+    return (f"a run is jammed when the stored energy at the end exceeds {JAM_SHARE * 100:g} % (JAM_SHARE = "
+            f"{JAM_SHARE:g}) of the work put in; stored energy: {STORED}; work: {WORK}")
 
 PAIR_COLS = ["x1", "y1", "z1", "x2", "y2", "z2", "id1", "id2", "periodic", "fx", "fy", "fz"]
 WALL_COLS = ["xc", "yc", "zc", "xs", "ys", "zs", "mesh", "tri", "id", "fx", "fy", "fz"]   # contact point, sphere centre

@@ -24,11 +24,11 @@ def _word(v) -> str:
     return {True: "holds", False: "does not hold", None: "not tested"}[v]
 
 
+_SAME = object()      # (c) of a finding that uses no mean force: its verdict is (a)'s
+
+
 def _three(a, b, c, fmt=_word) -> str:
     return " / ".join("= (a)" if x is _SAME else "n/a" if (x is None and fmt is not _word) else fmt(x) for x in (a, b, c))
-
-
-_SAME = object()      # (c) of a finding that uses no mean force: its verdict is (a)'s
 
 
 def _get(variant: dict | None, key: tuple, field: str):
@@ -59,14 +59,14 @@ def run_rows(runs: pd.DataFrame) -> list[list]:
 
 def frequency_rows(runs: pd.DataFrame, cases: list[str], sizes: list[str]) -> list[list]:
     """Per case: for each size, 'k of n seeds' jammed (n: the seeds with a jam verdict)."""
-    t = runs.assign(_jam=jam_flags(runs))
+    runs_flags = list(zip(runs["case"], runs["size"], jam_flags(runs)))
     rows = []
     for c in cases:
         cells = []
         for s in sizes:
-            g = t[(t["case"] == c) & (t["size"] == s)]
-            known = [f for f in g["_jam"] if f is not None]
-            cell = f"{sum(known)} of {len(known)} seeds" if known else "no verdict" if len(g) else "not run"
+            g = [f for cc, ss, f in runs_flags if (cc, ss) == (c, s)]
+            known = [f for f in g if f is not None]
+            cell = f"{sum(known)} of {len(known)} seeds" if known else "no verdict" if g else "not run"
             if known and len(known) < len(g):
                 cell += f" ({len(g) - len(known)} without a verdict)"
             cells.append(cell)

@@ -386,6 +386,7 @@ def test_ci_campaign_end_to_end(tmp_path, monkeypatch):
         # the pipeline's jam columns are that summary (runs.csv, from run_metrics.json's jam block)
         assert r["jam_jammed"] in (True, False) and r["jam_stored_share"] == pytest.approx(j["stored_share"], rel=1e-12)
         assert r["jam_place"] == j["place"]
+        assert r["jam_work"] == pytest.approx(r["budget_work_in"], rel=1e-9)      # the work of the run's budget
         assert median_shear_force(ts["displacement"], ts["shear_force"], d0, d1) == pytest.approx(r["median_shear_force"])
     m = json.loads((res / "metrics" / "findings.json").read_text())
     assert set(m["jams"]["variants"]) == {"all", "without_jams", "median_force"} and not m["jams"]["unknown_runs"]

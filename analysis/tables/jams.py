@@ -3,7 +3,8 @@
 A rubble that shears stores little elastic energy at the end; a chain of rigid blocks locked between
 the box's walls holds its springs (af7c740's large seed 2 at mu = 0.7 stored 24 J of 42 J of work).
 A run is **jammed** when the elastic energy stored in its contacts at the end exceeds ``JAM_SHARE`` of
-the work put in (the books: ``elastic`` and ``wall_work`` of timeseries.csv).
+the work put in (the books: ``elastic`` of timeseries.csv; the work its energy budget has, ``work_in``:
+the walls' work, the lid load's and gravity's).
 
 *Where* comes from the deck's last output, the contacts at the end (``contacts/pairs_final.dump``:
 sphere pairs, ``contacts/walls_final.dump``: sphere-wall contacts, both with the force on the sphere; see
@@ -30,8 +31,8 @@ import pandas as pd
 JAM_SHARE = 0.05   # [-] stored elastic energy at the end / work put in, above which a run is jammed
 STORED = ("the elastic energy stored in the contacts' springs at the end of the shear (the books' `elastic`, "
           "last row of timeseries.csv)")
-WORK = ("the work put in over the run (the books' work terms at the end, summed as the energy budget sums them: "
-        "wall work, lid work where printed, gravity; analysis/tables/energy_books.py `budget_terms`)")
+WORK = ("the work put in over the run, the energy budget's `work in` (the walls' work, the lid load's "
+        "-F_lid Δy_lid, gravity's -ΔPE; analysis/tables/energy_books.py `add_external_work`, `budget_terms`)")
 PLACE = ("the contacts at the end (contacts/pairs_final.dump, contacts/walls_final.dump) grouped by place, "
          "each contact's spring energy F_n²/(2 k_n) + F_t²/(2 k_t); the place holding most and its share; "
          "proxy/books = the contacts' sum over the books' stored energy (the dumped forces include the dashpots)")
@@ -194,14 +195,19 @@ def jam_summary(rundir: str | Path) -> tuple[dict, pd.DataFrame]:
     """A run's jam verdict and where its stored energy sits: ({stored_end [J], work [J], stored_share,
     jammed, place (the place holding most), place_share, proxy_over_books}, stored_by_place table)."""
     from ..readers.io import read_dump_snapshots, read_timeseries
-    from .energy_books import budget_terms
+    from .energy_books import add_external_work, budget_terms
+    from .per_run import run_state
 
     rundir = Path(rundir)
-    work_terms, stored_terms, _, _ = budget_terms(read_timeseries(rundir / "timeseries.csv"))
+    st = run_state(rundir)
+    # the work terms the run's energy budget has (per_run.run_tables): the deck's plus the lid's load
+    ts, _ = add_external_work(read_timeseries(rundir / "timeseries.csv"), rundir, st["tdir"], st["pack_dir"],
+                              st["g"], st["dt"])
+    work_terms, stored_terms, _, _ = budget_terms(ts)
     # a run without the books (energy 0) has no stored energy to judge: its places are still told
     books = "elastic" in stored_terms and bool(work_terms)
     stored = float(stored_terms["elastic"][-1]) if books else math.nan
-    work = float(sum(w[-1] for w in work_terms.values())) if books else math.nan   # as the budget sums it
+    work = float(sum(w[-1] - w[0] for w in work_terms.values())) if books else math.nan   # the budget's work_in
     g = run_geometry(rundir)
     spheres = read_dump_snapshots(rundir / "dump" / "shear_final.dump")[-1][1]
     places = stored_by_place(rundir, kn=g["kn"], kt=g["kt"], y_split=g["y_split"], band=g["band"],

@@ -257,6 +257,15 @@ def cmd_bench_report(a) -> int:
     return 0
 
 
+def stamped_report_args(s, outputs: tuple[str, ...],
+                        bench: str = "Snakemake benchmark files of the study's jobs (cost)") -> None:
+    """The arguments every study's stamped report takes: its jobs' benchmark files, the stamp, the outputs."""
+    s.add_argument("--bench", nargs="*", default=[], help=bench)
+    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
+    for k in outputs:
+        s.add_argument(f"--{k}", required=True)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="iceshear", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -324,30 +333,21 @@ def main(argv=None) -> int:
     s.add_argument("--config", required=True)
     s.add_argument("--factors", nargs="+", required=True, help="time-step factors, the first the campaign's (1)")
     s.add_argument("--runs", nargs="+", required=True, help="tables/runs.csv of each factor, in --factors order")
-    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
-    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
-    for k in ("md", "html", "json"):
-        s.add_argument(f"--{k}", required=True)
+    stamped_report_args(s, ("md", "html", "json"))
     s.set_defaults(func=cmd_dt_convergence)
 
     s = sub.add_parser("diagnostics-summary", help="the diagnostics study's report (results/diagnostics/report.md): "
                                                    "the variants side by side")
     s.add_argument("--variants", nargs="+", required=True, help="variant names, in --runs order")
     s.add_argument("--runs", nargs="+", required=True, help="tables/runs.csv of each variant")
-    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
     s.add_argument("--config", default="{}", help='JSON {"baseline", "drive", "damping", "fast_speed", "bootstrap"}')
-    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
-    for k in ("md", "html", "json"):
-        s.add_argument(f"--{k}", required=True)
+    stamped_report_args(s, ("md", "html", "json"))
     s.set_defaults(func=cmd_diagnostics_summary)
 
     s = sub.add_parser("scaling-report", help="the scaling study's report (results/scaling/report.md)")
     s.add_argument("--configs", required=True, help="JSON {scale: its configuration}")
-    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
-    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
     s.add_argument("--outdir", required=True, help="folder of the figures and scaling.csv")
-    for k in ("md", "html"):
-        s.add_argument(f"--{k}", required=True)
+    stamped_report_args(s, ("md", "html"))
     s.set_defaults(func=cmd_scaling_report)
 
     s = sub.add_parser("shape-report", help="the shape study's report (results/shape/report.md)")
@@ -355,18 +355,12 @@ def main(argv=None) -> int:
     s.add_argument("--size", default="large")
     s.add_argument("--roughness-root", dest="roughness_root", required=True, help="the drag tests' root")
     s.add_argument("--campaign", default=None, help="a campaign root: its drops against the bump period too")
-    s.add_argument("--bench", nargs="*", default=[], help="Snakemake benchmark files of the study's jobs (cost)")
-    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
-    for k in ("md", "html", "json"):
-        s.add_argument(f"--{k}", required=True)
+    stamped_report_args(s, ("md", "html", "json"))
     s.set_defaults(func=cmd_shape_report)
 
     s = sub.add_parser("bench-report", help="the benchmark's report (results/bench/report.md)")
     s.add_argument("--txt", required=True, help="tools/bench_contact.py's --out file")
-    s.add_argument("--bench", nargs="*", default=[], help="the Snakemake benchmark file of the benchmark job (CPU time)")
-    s.add_argument("--stamp", required=True, help='JSON {"commit", "config_hash", "command"}')
-    for k in ("md", "html"):
-        s.add_argument(f"--{k}", required=True)
+    stamped_report_args(s, ("md", "html"), bench="the Snakemake benchmark file of the benchmark job (CPU time)")
     s.set_defaults(func=cmd_bench_report)
 
     a = p.parse_args(argv)

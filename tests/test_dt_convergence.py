@@ -196,14 +196,11 @@ def test_the_campaign_dag_has_no_study_job():
 @needs_snakemake
 @pytest.mark.skipif(not (ROOT / "bin" / "liggghts").exists(), reason="bin/liggghts missing: bash engine/build.sh")
 def test_ci_study_end_to_end(tmp_path):
-    from test_pipeline import copy_tree
+    from test_pipeline import committed_copy
 
     from analysis.measures.metrics import mean_shear_force
 
-    work = copy_tree(tmp_path / "repo")
-    subprocess.run(["git", "init", "-q"], cwd=work, check=True)      # the stamp reads the commit of the tree
-    subprocess.run(["git", "-c", "user.email=t@t", "-c", "user.name=t", "commit", "-q", "--allow-empty", "-m", "t"],
-                   cwd=work, check=True)
+    work = committed_copy(tmp_path / "repo")
     cmd = [str(SNAKEMAKE), "--cores", "2", "--configfile", *STUDY_CI]
     p = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=1800)
     assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-4000:]

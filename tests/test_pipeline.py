@@ -352,6 +352,15 @@ def copy_tree(dst: Path) -> Path:
     return dst
 
 
+def committed_copy(dst: Path) -> Path:
+    """copy_tree, made a git repository with one commit: a study report's stamp reads the tree's commit."""
+    work = copy_tree(dst)
+    subprocess.run(["git", "init", "-q"], cwd=work, check=True)
+    subprocess.run(["git", "-c", "user.email=t@t", "-c", "user.name=t", "commit", "-q", "--allow-empty", "-m", "t"],
+                   cwd=work, check=True)
+    return work
+
+
 @campaign
 @needs_engine
 @needs_snakemake

@@ -105,8 +105,7 @@ rule report:
         runs=rules.aggregate.output.runs,
         figs=rules.figures.output.png,
         # the engine jobs' benchmark files: the report's cost section
-        bench=lambda wc: ([f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s, k in sorted({(r["size"], r["seed"]) for r in runs()})]
-                          + [f"{RES}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv" for r in runs()]),
+        bench=lambda wc: engine_benchmarks(),
     output:
         md=f"{RES}/report/report.md",
         html=report(f"{RES}/report/report.html", caption="../report/findings_report.rst", category="Findings"),

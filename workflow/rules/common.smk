@@ -57,6 +57,14 @@ def runs():
     return [dict(case=c, size=s, seed=k) for s in SIZES for k in SEEDS for c in CASES]
 
 
+def engine_benchmarks(shear_roots=None):
+    """The benchmark files of every packing and of every shear under each of shear_roots (default: RES;
+    the `benchmark:` paths of rules pack and shear): the input of a report's cost section."""
+    return ([f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
+            + [f"{root}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
+               for root in (shear_roots or [RES]) for r in runs()])
+
+
 def engine_for(wc):
     """The engine of a block size: the plain build for clumps, the superquadric build for superquadric blocks."""
     return engine_binary(config, wc.size)

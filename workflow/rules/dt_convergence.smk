@@ -20,9 +20,7 @@ if config.get("study") == "dt_convergence":
     # the shear time step of a study job: its factor x the size's dt
     dt_shear = lambda wc: float(wc.dtf) * size_dt(config, wc.size)
     # the benchmark files of the study's packings and shears (the report's cost table)
-    DT_BENCH = ([f"{RES}/benchmarks/pack/{s}/seed{k}.tsv" for s in SIZES for k in SEEDS]
-                + [f"{RES}/dtx{factor_label(f)}/benchmarks/shear/{r['size']}/seed{r['seed']}/{r['case']}.tsv"
-                   for f in DT_FACTORS for r in runs()])
+    DT_BENCH = engine_benchmarks([f"{RES}/dtx{factor_label(f)}" for f in DT_FACTORS])
     # (no `def` here: snakemake --lint asks for functions in common.smk; the study's helpers are expressions)
 
     wildcard_constraints:
